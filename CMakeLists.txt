@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+# C is needed by Cyclone DDS's idlc-generated type support.
+project(trellis VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRELLIS_WITH_DDS "Build the Cyclone DDS I/O blocks and deployment executor" ON)
+option(TRELLIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TRELLIS_BUILD_BENCH "Build the benchmark executables" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)             # target: yaml-cpp (0.7.0 has no namespaced target)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense
+             sunnonlinsolfixedpoint)
+find_package(ZLIB REQUIRED)                 # PNG plots
+find_package(Freetype REQUIRED)             # text in PNG plots
+find_package(Threads REQUIRED)
+
+# Warnings for our own code only.
+add_library(trellis_warnings INTERFACE)
+target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+# Every target includes from the repository root: #include "runtime/block.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(runtime)
+add_subdirectory(blocks)
+add_subdirectory(io)
+add_subdirectory(runtime/cli)
+add_subdirectory(examples)
+
+if(TRELLIS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Examples are graphs and scripts; nothing to compile yet.

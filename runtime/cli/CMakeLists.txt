@@ -1,0 +1,5 @@
+file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(_cli_sources)
+  add_executable(trellis ${_cli_sources})
+  target_link_libraries(trellis PRIVATE trellis_runtime trellis_blocks trellis_plot trellis_warnings)
+endif()
