@@ -24,7 +24,9 @@ find_package(Threads REQUIRED)
 
 # Warnings for our own code only.
 add_library(trellis_warnings INTERFACE)
-target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string concatenation (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # Every target includes from the repository root: #include "runtime/block.h".
 include_directories(${PROJECT_SOURCE_DIR})

@@ -1,0 +1,103 @@
+#pragma once
+// A checked, instantiated graph: every block built and bound to contiguous buffers, execution order fixed,
+// sample times resolved to exact tick counts. The scheduler runs it; nothing here is looked up by name
+// while it runs.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/block.h"
+#include "runtime/graph_spec.h"
+#include "runtime/registry.h"
+
+namespace trellis {
+
+// A periodic rate in base ticks: hits at k = offset_ticks + n * period_ticks.
+struct Rate {
+  Rational period;
+  Rational offset;
+  std::int64_t period_ticks = 1;
+  std::int64_t offset_ticks = 0;
+};
+
+struct SolverSettings {
+  enum class Type { Cvode, Rk4 };
+  enum class Method { Adams, Bdf };
+  Type type = Type::Cvode;
+  Method method = Method::Adams;
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;  // 0: no limit beyond the major step
+  int substeps = 1;       // RK4 steps per major step
+};
+
+struct CompiledBlock {
+  std::string name;
+  const BlockType* type = nullptr;
+  std::unique_ptr<Block> block;
+  Declarations decl;
+  Params params;
+  SourceLoc loc;
+  std::vector<ValueSpec> param_sources;  // where each parameter value came from (default: none)
+  std::vector<bool> param_given;         // false where the default was used
+
+  std::vector<int> in_width, out_width;
+  std::vector<int> in_offset;  // into CompiledGraph::signals, or into zeros for unconnected optional inputs
+  std::vector<int> in_writer;  // writing block index, -1 when unconnected
+  std::vector<int> out_offset;
+  SampleTime sample_time;  // resolved: Continuous, Periodic or Constant
+  int rate = -1;           // index into rates when periodic
+  int xc_offset = 0, nxc = 0, xd_offset = 0, nxd = 0;
+};
+
+struct LoggedColumn {
+  std::string name;  // "block.port[i]"
+  int offset = 0;    // into signals
+};
+
+enum class Reduce { Min, Max, MaxAbs, Mean, Rms, Last, Integral, TimeNonzero, CountRising };
+
+struct CompiledMetric {
+  std::string name;
+  int offset = 0;
+  Reduce reduce = Reduce::Last;
+  double from_time = -1e300;
+  double until_time = 1e300;
+};
+
+struct CompiledGraph {
+  GraphSpec spec;  // as loaded (for graph.yaml and drawing)
+  std::string name;
+  Rational base_period;
+  Rational duration;
+  std::int64_t final_tick = 0;  // ticks 0..final_tick are computed
+  SolverSettings solver;
+  std::uint64_t seed = 1;
+
+  std::vector<CompiledBlock> blocks;
+  std::vector<int> order;  // all blocks, sorted so that direct-feedthrough writers come first
+  std::vector<Rate> rates;
+
+  std::vector<double> signals;  // every output element, contiguous; sized once
+  std::vector<double> zeros;    // read by unconnected optional inputs
+  std::vector<double> xc, dxc, xd;
+
+  std::vector<LoggedColumn> log_columns;
+  std::int64_t log_every_ticks = 1;
+  std::vector<CompiledMetric> metrics;
+  std::vector<std::string> warnings;
+
+  double time_of(std::int64_t k) const {
+    return static_cast<double>(k * base_period.num) / static_cast<double>(base_period.den);
+  }
+  int find_block(const std::string& name) const;
+  // The signal offset and width of an output reference (after slicing); throws GraphError when it is not one.
+  std::pair<int, int> resolve_output(const PortRef& ref) const;
+};
+
+// Builds and checks a graph. Throws GraphError listing every problem, each at the place it was written.
+std::unique_ptr<CompiledGraph> compile_graph(const GraphSpec& spec, const Registry& registry = Registry::global());
+
+}  // namespace trellis

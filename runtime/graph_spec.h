@@ -1,0 +1,126 @@
+#pragma once
+// A graph as written: blocks with their parameter values, wires, clock, solver, logging, metrics and plots,
+// after subsystem includes are flattened and override files and --set values are applied, but before any
+// block is built. Every value keeps the place it was written, so later checks can point at it.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/diagnostics.h"
+#include "runtime/rational.h"
+
+namespace trellis {
+
+// A YAML value and where it came from.
+struct ValueSpec {
+  YAML::Node node;
+  SourceLoc loc;
+};
+
+// "block.port", "block.port[2]" or "block.port[0:2]" (elements begin..end-1). Block names may hold '/' for
+// subsystem paths ("controller/lyap.u").
+struct PortRef {
+  std::string block;
+  std::string port;
+  int begin = 0;
+  int end = -1;  // -1: to the end of the port
+  bool sliced = false;
+  SourceLoc loc;
+
+  std::string str() const;
+};
+
+// Parses the text of a port reference; on failure returns nothing and says why in `why`.
+std::optional<PortRef> parse_port_ref(const std::string& text, const SourceLoc& loc, std::string& why);
+
+struct BlockSpec {
+  std::string name;  // full name, "controller/lyap" inside a subsystem instance "controller"
+  std::string type;
+  SourceLoc loc;       // the block's key
+  SourceLoc type_loc;  // its type:
+  std::vector<std::pair<std::string, ValueSpec>> params;  // in the order written; overrides replace in place
+  std::optional<ValueSpec> sample_time;
+};
+
+struct WireSpec {
+  PortRef from;
+  PortRef to;
+};
+
+struct MetricSpec {
+  std::string name;
+  PortRef signal;
+  std::string reduce;  // see metrics.h
+  std::optional<double> from_time;
+  std::optional<double> until_time;
+  SourceLoc loc;
+};
+
+struct SeriesSpec {
+  std::optional<PortRef> x;  // none: time
+  PortRef y;
+  std::string label;
+  std::string style = "solid";  // solid, dashed, dotted, markers
+};
+
+struct BandSpec {
+  PortRef signal;  // shaded where the signal is non-zero
+  std::string label;
+};
+
+struct PanelSpec {
+  std::string title, xlabel, ylabel;
+  bool xy = false;     // an XY plot with equal aspect, instead of signals against time
+  std::string scene;   // XY panels: a scene file (tree rows, obstacles) drawn under the series; absolute path
+  double height_scale = 1.0;
+  std::vector<SeriesSpec> series;
+  std::vector<BandSpec> bands;
+  SourceLoc loc;
+};
+
+struct PlotSpec {
+  std::string file;  // PNG name inside the run directory
+  std::string title;
+  std::vector<PanelSpec> panels;
+  SourceLoc loc;
+};
+
+// Graph-level settings are kept as written (like parameters) so that override files and --set can reach them
+// ("clock.duration", "solver.rtol", "log.period", "seed") before they are checked.
+struct GraphSpec {
+  std::string file;  // the top-level file
+  std::string name;
+  std::string description;
+  std::map<std::string, ValueSpec> clock;   // base_period, duration
+  std::map<std::string, ValueSpec> solver;  // type, method, rtol, atol, max_step, substeps
+  std::optional<ValueSpec> seed;
+  std::optional<ValueSpec> log_period;
+  std::vector<BlockSpec> blocks;
+  std::vector<WireSpec> wires;
+  std::vector<PortRef> logged;
+  std::vector<MetricSpec> metrics;
+  std::vector<PlotSpec> plots;
+  std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first
+
+  const BlockSpec* find_block(const std::string& name) const;
+  BlockSpec* find_block(const std::string& name);
+};
+
+struct LoadOptions {
+  std::vector<std::string> override_files;  // YAML files of "block.param: value" (applied in order)
+  std::vector<std::string> sets;            // "block.param=value", applied after the files
+};
+
+// Reads a graph file with its includes and applies the overrides. Throws GraphError with every problem found.
+GraphSpec load_graph(const std::string& path, const LoadOptions& options = {});
+// The same, from YAML text (tests, generated graphs). `name` stands in for the file in messages; includes are
+// resolved against `base_dir`.
+GraphSpec load_graph_text(const std::string& text, const std::string& name, const std::string& base_dir,
+                          const LoadOptions& options = {});
+
+}  // namespace trellis

@@ -1,0 +1,45 @@
+#pragma once
+// signals.csv: time plus one column per logged element, header "block.port[i]". Rows are formatted with the
+// shortest representation that reads back to the same double, into a fixed buffer (no allocation per row),
+// so the same run gives the same bytes.
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "runtime/compiled_graph.h"
+#include "runtime/simulator.h"
+
+namespace trellis {
+
+class CsvSignalLog final : public StepObserver {
+ public:
+  CsvSignalLog(const CompiledGraph& graph, const std::string& path);  // throws if the file cannot be opened
+  ~CsvSignalLog() override;
+  CsvSignalLog(const CsvSignalLog&) = delete;
+  CsvSignalLog& operator=(const CsvSignalLog&) = delete;
+
+  void on_step(std::int64_t k, double t) override;
+  void flush();  // writes what is buffered; also done by the destructor
+  std::int64_t rows() const { return rows_; }
+
+ private:
+  void put(double v);
+
+  const CompiledGraph& graph_;
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+  std::int64_t rows_ = 0;
+};
+
+// Reads a signals.csv back: column names and rows (for plots and tests).
+struct SignalTable {
+  std::vector<std::string> columns;       // "time", then "block.port[i]"
+  std::vector<std::vector<double>> data;  // one vector per column
+  int column(const std::string& name) const;  // -1 when absent
+};
+SignalTable read_signal_csv(const std::string& path);
+
+}  // namespace trellis

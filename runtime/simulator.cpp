@@ -1,0 +1,164 @@
+#include "runtime/simulator.h"
+
+#include <algorithm>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+
+namespace trellis {
+namespace {
+
+constexpr int kContinuous = -1;
+constexpr int kConstant = -2;
+
+}  // namespace
+
+Simulator::Simulator(CompiledGraph& graph) : graph_(graph) {
+  using Kind = SampleTime::Kind;
+  for (int b : graph_.order) {
+    const CompiledBlock& cb = graph_.blocks[b];
+    ordered_.push_back(cb.block.get());
+    ordered_rate_.push_back(cb.sample_time.kind == Kind::Continuous ? kContinuous
+                            : cb.sample_time.kind == Kind::Constant ? kConstant
+                                                                    : cb.rate);
+  }
+  hit_.assign(graph_.rates.size(), 0);
+
+  // The continuous part the integrator must re-evaluate: blocks with states, and every continuous block that
+  // feeds them through direct-feedthrough paths (a state block reads all of its inputs in derivatives()).
+  std::set<int> chain;
+  std::vector<int> work;
+  for (std::size_t b = 0; b < graph_.blocks.size(); ++b) {
+    if (graph_.blocks[b].nxc > 0) {
+      chain.insert(static_cast<int>(b));
+      work.push_back(static_cast<int>(b));
+    }
+  }
+  while (!work.empty()) {
+    const int b = work.back();
+    work.pop_back();
+    const CompiledBlock& cb = graph_.blocks[b];
+    for (std::size_t i = 0; i < cb.in_writer.size(); ++i) {
+      const int w = cb.in_writer[i];
+      if (w < 0 || chain.count(w)) continue;
+      const bool read_in_minor_steps = cb.nxc > 0 || cb.decl.inputs()[i].feedthrough == Feedthrough::Direct;
+      if (read_in_minor_steps && graph_.blocks[w].sample_time.kind == Kind::Continuous) {
+        chain.insert(w);
+        work.push_back(w);
+      }
+    }
+  }
+  for (int b : graph_.order) {
+    if (!chain.count(b)) continue;
+    const CompiledBlock& cb = graph_.blocks[b];
+    minor_chain_.push_back(cb.block.get());
+    if (cb.nxc > 0) state_blocks_.push_back(cb.block.get());
+    for (std::size_t i = 0; i < cb.in_writer.size(); ++i) {
+      const int w = cb.in_writer[i];
+      if (w >= 0 && !chain.count(w)) boundary_.emplace_back(cb.in_offset[i], cb.in_width[i]);
+    }
+  }
+  std::size_t boundary_size = 0;
+  for (const auto& [offset, width] : boundary_) boundary_size += width;
+  boundary_values_.assign(boundary_size, 0.0);
+
+  if (!graph_.xc.empty()) {
+    const Derivative f{this, &Simulator::evaluate_derivative};
+    integrator_ = graph_.solver.type == SolverSettings::Type::Rk4
+                      ? make_rk4_integrator(static_cast<int>(graph_.xc.size()), graph_.solver, f)
+                      : make_cvode_integrator(static_cast<int>(graph_.xc.size()), graph_.solver, f);
+  }
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::initialize() {
+  if (initialized_) throw std::logic_error("Simulator::initialize called twice");
+  for (Block* b : ordered_) b->initialize();
+  const Tick tick{0.0, 0, true};
+  for (std::size_t i = 0; i < ordered_.size(); ++i)
+    if (ordered_rate_[i] == kConstant) ordered_[i]->output(tick);
+  k_ = 0;
+  initialized_ = true;
+}
+
+bool Simulator::step() {
+  if (!initialized_) throw std::logic_error("Simulator::step before initialize");
+  if (k_ > graph_.final_tick) return false;
+  const double t = graph_.time_of(k_);
+  const Tick tick{t, k_, true};
+  for (std::size_t r = 0; r < graph_.rates.size(); ++r) {
+    const Rate& rate = graph_.rates[r];
+    hit_[r] = k_ >= rate.offset_ticks && (k_ - rate.offset_ticks) % rate.period_ticks == 0;
+  }
+  auto active = [&](std::size_t i) {
+    const int rate = ordered_rate_[i];
+    return rate == kContinuous || (rate >= 0 && hit_[rate]);
+  };
+
+  for (std::size_t i = 0; i < ordered_.size(); ++i)
+    if (active(i)) ordered_[i]->output(tick);
+  for (StepObserver* o : observers_) o->on_step(k_, t);
+  if (k_ == graph_.final_tick) {
+    ++k_;
+    return false;
+  }
+  for (std::size_t i = 0; i < ordered_.size(); ++i)
+    if (active(i)) ordered_[i]->update(tick);
+
+  if (integrator_) {
+    if (inputs_of_continuous_part_changed()) integrator_->reset(t, graph_.xc.data());
+    minor_k_ = k_;
+    try {
+      integrator_->advance(graph_.time_of(k_ + 1), graph_.xc.data());
+    } catch (...) {
+      // A block that threw inside a solver evaluation is the real cause; report it rather than the solver.
+      if (derivative_failure_) std::rethrow_exception(derivative_failure_);
+      throw;
+    }
+  }
+  ++k_;
+  return true;
+}
+
+bool Simulator::inputs_of_continuous_part_changed() {
+  bool changed = !boundary_known_;
+  std::size_t at = 0;
+  for (const auto& [offset, width] : boundary_) {
+    const double* now = graph_.signals.data() + offset;
+    if (std::memcmp(now, boundary_values_.data() + at, sizeof(double) * width) != 0) {
+      changed = true;
+      std::memcpy(boundary_values_.data() + at, now, sizeof(double) * width);
+    }
+    at += width;
+  }
+  boundary_known_ = true;
+  return changed;
+}
+
+bool Simulator::evaluate_derivative(void* self_ptr, double t, const double* x, double* dxdt) {
+  auto* self = static_cast<Simulator*>(self_ptr);
+  CompiledGraph& g = self->graph_;
+  try {
+    std::memcpy(g.xc.data(), x, sizeof(double) * g.xc.size());
+    const Tick tick{t, self->minor_k_, false};
+    for (Block* b : self->minor_chain_) b->output(tick);
+    for (Block* b : self->state_blocks_) b->derivatives(tick);
+    std::memcpy(dxdt, g.dxc.data(), sizeof(double) * g.dxc.size());
+    return true;
+  } catch (...) {
+    self->derivative_failure_ = std::current_exception();
+    return false;
+  }
+}
+
+void Simulator::terminate() {
+  if (terminated_) return;
+  terminated_ = true;
+  for (Block* b : ordered_) b->terminate();
+}
+
+IntegratorStats Simulator::integrator_stats() const { return integrator_ ? integrator_->stats() : IntegratorStats{}; }
+const char* Simulator::integrator_name() const { return integrator_ ? integrator_->name() : "none"; }
+
+}  // namespace trellis

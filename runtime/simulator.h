@@ -1,0 +1,70 @@
+#pragma once
+// The scheduler. One major step at tick k (time t_k = k * base_period, exact):
+//   1. outputs of every block with a sample hit at k, in feedthrough order (continuous blocks hit always);
+//   2. observers (log, metrics) see the signals of t_k;
+//   3. discrete updates of the blocks that hit;
+//   4. the continuous states are integrated to t_{k+1}; the integrator is reset first if any input of the
+//      continuous part changed (a discrete output jumped), so it never integrates across a discontinuity.
+// Discrete outputs are held between hits (zero-order hold) simply because nothing rewrites them.
+// The clock is not here: a simulation calls step() back to back, the real-time executor at wall-clock deadlines.
+
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <vector>
+
+#include "runtime/compiled_graph.h"
+#include "runtime/integrator.h"
+
+namespace trellis {
+
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  // Called after the outputs of tick k; must not allocate.
+  virtual void on_step(std::int64_t k, double t) = 0;
+};
+
+class Simulator {
+ public:
+  explicit Simulator(CompiledGraph& graph);
+  ~Simulator();
+
+  // Initial states and constant outputs; must be called once before step().
+  void initialize();
+  // One major step; returns false once the final tick has been computed.
+  bool step();
+  // Calls every block's terminate() (once).
+  void terminate();
+
+  void add_observer(StepObserver* observer) { observers_.push_back(observer); }
+
+  std::int64_t next_tick() const { return k_; }
+  double time() const { return graph_.time_of(k_); }
+  const CompiledGraph& graph() const { return graph_; }
+  IntegratorStats integrator_stats() const;
+  const char* integrator_name() const;
+
+ private:
+  static bool evaluate_derivative(void* self, double t, const double* x, double* dxdt);
+  bool inputs_of_continuous_part_changed();
+
+  CompiledGraph& graph_;
+  std::vector<Block*> ordered_;          // blocks in execution order
+  std::vector<int> ordered_rate_;        // their rate: >= 0 periodic, -1 continuous, -2 constant
+  std::vector<Block*> minor_chain_;      // continuous blocks evaluated by the integrator, in order
+  std::vector<Block*> state_blocks_;     // blocks with continuous states
+  std::vector<std::pair<int, int>> boundary_;  // (offset, width) of signals entering the continuous part
+  std::vector<double> boundary_values_;
+  std::vector<char> hit_;                // per rate, for the current tick
+  std::vector<StepObserver*> observers_;
+  std::unique_ptr<Integrator> integrator_;
+  std::int64_t k_ = 0;
+  std::int64_t minor_k_ = 0;
+  bool initialized_ = false;
+  bool terminated_ = false;
+  bool boundary_known_ = false;
+  std::exception_ptr derivative_failure_;
+};
+
+}  // namespace trellis
