@@ -1,0 +1,66 @@
+#pragma once
+// Parameters of the NMPC baseline (paper Sec. IV-E, Eqs. (44)-(46), Table II, Sec. VI-A6).
+// Defaults are the paper's values; everything else (solver caps, tolerances, penalty) is ours and documented in
+// docs/nmpc.md.
+
+#include <string>
+
+namespace trellis::nmpc {
+
+// Compile-time capacities. They size the fixed arrays of Problem; Params::horizon and Params::max_obstacles choose
+// the actual sizes at run time (and size the solver's workspace, allocated once at construction).
+inline constexpr int kMaxHorizon = 50;
+inline constexpr int kMaxObstacles = 16;
+inline constexpr int kMaxSubsteps = 100;
+
+enum class Mode {
+  kSqp,  // SQP iterated to convergence (or to the iteration / time caps), Armijo line search on the L1 merit.
+  kRti,  // real-time iteration: exactly one Gauss-Newton QP step per call, full step, no line search.
+};
+
+struct Params {
+  // Discretisation: single shooting over N intervals of T_s, RK4 with N_sub sub-steps per interval.
+  int horizon = 15;          // N [-]
+  double sample_time = 0.1;  // T_s [s]
+  int substeps = 5;          // N_sub [-]
+
+  // Stage-cost weights (45), Table II.
+  double w_x = 10.0;    // x tracking          [1/m^2]
+  double w_y = 5.0;     // y tracking          [1/m^2]
+  double w_psi = 10.0;  // heading tracking    [1/rad^2] (on the chord 2 sin(e/2), see docs/nmpc.md)
+  double w_u = 1.0;     // surge-speed tracking [s^2/m^2]
+  double w_r = 1.0;     // yaw-rate tracking    [s^2/rad^2]
+  double w_s = 0.01;    // input smoothing ||u_k - u_{k-1}||^2 (both components)
+
+  // Input bounds (44d): |u| <= u_max, |r| <= r_max.
+  double u_max = 1.0;  // [m/s]
+  double r_max = 0.5;  // [rad/s]
+
+  // Obstacle constraint (46): ||p_k - p_o,k||^2 >= r_safe^2 for every stage k = 1..N and every obstacle that can be
+  // reached within the horizon. Soft, with an exact L1 penalty of this weight per m^2 of violation.
+  double r_safe = 0.6;               // [m]
+  int max_obstacles = 8;             // capacity (<= kMaxObstacles)
+  double obstacle_penalty = 1000.0;  // L1 weight [cost / m^2]; exact when larger than every multiplier
+
+  // Solver.
+  Mode mode = Mode::kSqp;
+  // Time between successive solve() calls [s]; 0 means sample_time. The warm start (and the fallback) is the
+  // previous solution shifted by this much (linear interpolation between stages, the last input repeated).
+  double call_period = 0.0;
+  int max_sqp_iterations = 10;       // QP solves per call (0 = none: the call falls back)
+  int max_qp_iterations = 40;        // interior-point iterations per QP
+  double time_budget = 5e-3;         // wall-clock cap per call [s] (steady_clock); +inf = none; 0 = always time out
+  double step_tolerance = 1e-5;      // SQP converged when ||d||_inf <= this [m/s, rad/s]
+  double qp_tolerance = 1e-9;        // interior-point residual and complementarity tolerance
+  double armijo = 1e-4;              // sufficient-decrease constant of the line search
+  double min_step = 1e-3;            // smallest line-search step before it reports failure
+  double fallback_clearance_tolerance = 0.02;  // a non-converged or fallback trajectory is valid if no predicted
+                                               // clearance is below r_safe by more than this [m]
+
+  // Empty if valid; otherwise one line per invalid field: "<field> = <value>: expected <range>".
+  std::string validate() const;
+};
+
+const char* to_string(Mode mode);
+
+}  // namespace trellis::nmpc

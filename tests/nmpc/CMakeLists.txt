@@ -1,0 +1,12 @@
+# NMPC baseline (blocks/control/nmpc, library trellis_nmpc): derivative, QP, NLP (against Ipopt), closed-loop,
+# fallback and allocation tests, and the nmpc_bench benchmark executable (not a test).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# Ipopt is a test-only dependency: the reference solver.
+add_library(nmpc_ipopt_reference STATIC ipopt_reference.cpp)
+target_link_libraries(nmpc_ipopt_reference PUBLIC trellis_nmpc PkgConfig::IPOPT PRIVATE trellis_warnings)
+
+trellis_test(nmpc_model_tests SOURCES model_test.cpp LIBS trellis_nmpc LABELS nmpc)
+trellis_test(nmpc_qp_tests SOURCES qp_test.cpp LIBS nmpc_ipopt_reference LABELS nmpc)
+trellis_test(nmpc_nlp_tests SOURCES nlp_test.cpp LIBS nmpc_ipopt_reference LABELS nmpc)

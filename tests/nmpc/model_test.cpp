@@ -1,0 +1,268 @@
+// Derivatives of the RK4 map and of the condensed cost and constraint functions, against a textbook RK4 loop,
+// forward-mode dual numbers and central finite differences.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "blocks/control/nmpc/model.h"
+#include "blocks/control/nmpc/ocp.h"
+#include "tests/nmpc/reference.h"
+
+namespace trellis::nmpc {
+namespace {
+
+using testing::Dual;
+using testing::State;
+
+Eigen::Vector3d textbook_step(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double ts, int nsub) {
+  const State<double> s = testing::rk4(State<double>{x(0), x(1), x(2)}, u(0), u(1), ts, nsub);
+  return {s.x, s.y, s.psi};
+}
+
+// A random problem with obstacles near the robot's path.
+Problem random_problem(const Params& p, std::mt19937& rng, int num_obstacles) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Problem pb;
+  pb.x0 << uni(rng), uni(rng), 3.0 * uni(rng);
+  for (int k = 0; k <= p.horizon; ++k) {
+    const double t = k * p.sample_time;
+    pb.x_ref[k] << pb.x0(0) + 0.7 * t * std::cos(pb.x0(2)) + 0.3 * uni(rng),
+        pb.x0(1) + 0.7 * t * std::sin(pb.x0(2)) + 0.3 * uni(rng), pb.x0(2) + 0.5 * uni(rng);
+    pb.u_ref[k] << 0.7 + 0.2 * uni(rng), 0.3 * uni(rng);
+  }
+  pb.u_prev << 0.5 * uni(rng), 0.3 * uni(rng);
+  std::vector<Eigen::Vector2d> pos, vel;
+  for (int j = 0; j < num_obstacles; ++j) {
+    pos.emplace_back(pb.x0(0) + 0.6 * std::cos(pb.x0(2)) + 0.4 * uni(rng),
+                     pb.x0(1) + 0.6 * std::sin(pb.x0(2)) + 0.4 * uni(rng));
+    vel.emplace_back(0.3 * uni(rng), 0.3 * uni(rng));
+  }
+  pb.set_obstacles_constant_velocity(num_obstacles, pos.data(), vel.data(), p.horizon, p.sample_time);
+  return pb;
+}
+
+Eigen::VectorXd random_inputs(const Params& p, std::mt19937& rng) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Eigen::VectorXd U(2 * p.horizon);
+  for (int k = 0; k < p.horizon; ++k) U.segment<2>(2 * k) << p.u_max * uni(rng), p.r_max * uni(rng);
+  return U;
+}
+
+TEST(NmpcModel, ClosedFormEqualsTextbookRk4) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int nsub : {1, 2, 5, 13}) {
+    const UnicycleRk4 model(0.1, nsub);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Vector3d x(5 * uni(rng), 5 * uni(rng), 4 * uni(rng));
+      const Eigen::Vector2d u(2 * uni(rng), (trial % 10 == 0) ? 0.0 : 5 * uni(rng));
+      const Eigen::Vector3d a = model.step(x, u);
+      const Eigen::Vector3d b = textbook_step(x, u, 0.1, nsub);
+      EXPECT_LT((a - b).lpNorm<Eigen::Infinity>(), 1e-14) << "nsub " << nsub << " trial " << trial;
+      IntervalJacobians jac;
+      const Eigen::Vector3d c = model.step(x, u, jac);
+      EXPECT_EQ((a - c).lpNorm<Eigen::Infinity>(), 0.0);
+    }
+  }
+}
+
+TEST(NmpcModel, IntervalJacobiansMatchDualNumbersAndCentralDifferences) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const UnicycleRk4 model(0.1, 5);
+  double worst_fd = 0.0, worst_dual = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d x(5 * uni(rng), 5 * uni(rng), 4 * uni(rng));
+    const Eigen::Vector2d u(uni(rng), (trial % 10 == 0) ? 0.0 : 2 * uni(rng));
+    IntervalJacobians jac;
+    model.step(x, u, jac);
+    Eigen::Matrix<double, 3, 5> analytic;
+    analytic.leftCols<3>() = UnicycleRk4::state_jacobian(jac);
+    analytic.rightCols<2>() = jac.B;
+
+    // Central differences of the textbook map.
+    Eigen::Matrix<double, 3, 5> fd;
+    const double h = 1e-6;
+    for (int i = 0; i < 5; ++i) {
+      Eigen::Vector3d xp = x, xm = x;
+      Eigen::Vector2d up = u, um = u;
+      if (i < 3) {
+        xp(i) += h;
+        xm(i) -= h;
+      } else {
+        up(i - 3) += h;
+        um(i - 3) -= h;
+      }
+      fd.col(i) = (textbook_step(xp, up, 0.1, 5) - textbook_step(xm, um, 0.1, 5)) / (2 * h);
+    }
+    worst_fd = std::max(worst_fd, (analytic - fd).lpNorm<Eigen::Infinity>());
+
+    // Dual numbers through the textbook map.
+    const State<Dual> s = testing::rk4(State<Dual>{Dual::variable(x(0), 0), Dual::variable(x(1), 1),
+                                                   Dual::variable(x(2), 2)},
+                                       Dual::variable(u(0), 3), Dual::variable(u(1), 4), 0.1, 5);
+    Eigen::Matrix<double, 3, 5> dual;
+    for (int i = 0; i < 5; ++i) dual.col(i) << s.x.g[i], s.y.g[i], s.psi.g[i];
+    worst_dual = std::max(worst_dual, (analytic - dual).lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_LT(worst_fd, 1e-8);  // central differences, h = 1e-6: truncation ~1e-12, rounding ~1e-9
+  EXPECT_LT(worst_dual, 1e-14);
+}
+
+class NmpcOcpDerivatives : public ::testing::TestWithParam<int> {};
+
+TEST_P(NmpcOcpDerivatives, GradientJacobianAndSensitivitiesMatchCentralDifferences) {
+  Params p;
+  p.horizon = GetParam();
+  p.max_obstacles = 3;
+  std::mt19937 rng(3 + GetParam());
+  CondensedOcp ocp(p);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Problem pb = random_problem(p, rng, 3);
+    ocp.set_problem(pb);
+    const Eigen::VectorXd U = random_inputs(p, rng);
+    ocp.linearize(U);
+    const int n = 2 * p.horizon, m = ocp.num_constraints();
+    const Eigen::VectorXd grad = ocp.gradient();
+    const Eigen::MatrixXd jac = ocp.jacobian();
+    const Eigen::MatrixXd St = ocp.state_sensitivities();
+    ASSERT_GT(m, 0);
+
+    Eigen::VectorXd fd_grad(n);
+    Eigen::MatrixXd fd_jac(m, n), fd_St(n, 3 * p.horizon);
+    const double h = 1e-6;
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd up = U, dn = U;
+      up(i) += h;
+      dn(i) -= h;
+      ocp.evaluate(up);
+      const double cp = ocp.cost();
+      const Eigen::VectorXd conp = ocp.constraints();
+      Eigen::Matrix3Xd Xp = ocp.states();
+      ocp.evaluate(dn);
+      fd_grad(i) = (cp - ocp.cost()) / (2 * h);
+      fd_jac.col(i) = (conp - ocp.constraints()) / (2 * h);
+      const Eigen::Matrix3Xd dX = (Xp - ocp.states()) / (2 * h);
+      for (int k = 1; k <= p.horizon; ++k) fd_St.block(i, 3 * (k - 1), 1, 3) = dX.col(k).transpose();
+    }
+    EXPECT_LT((grad - fd_grad).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + grad.lpNorm<Eigen::Infinity>()));
+    EXPECT_LT((jac - fd_jac).lpNorm<Eigen::Infinity>(), 1e-7 * (1 + jac.lpNorm<Eigen::Infinity>()));
+    EXPECT_LT((St - fd_St).lpNorm<Eigen::Infinity>(), 1e-8);
+
+    // And exactly (to rounding) against the independent dual-number reference.
+    const Eigen::VectorXd ref_grad = testing::cost_gradient(p, pb, U);
+    EXPECT_LT((grad - ref_grad).lpNorm<Eigen::Infinity>(), 1e-10 * (1 + grad.lpNorm<Eigen::Infinity>()));
+    const Eigen::MatrixXd ref_jac = testing::constraint_jacobian(p, pb, U);
+    for (int i = 0; i < m; ++i) {
+      const ObstacleConstraint& oc = ocp.constraint(i);
+      const int row = (oc.stage - 1) * pb.num_obstacles + oc.obstacle;
+      EXPECT_LT((jac.row(i) - ref_jac.row(row)).lpNorm<Eigen::Infinity>(), 1e-11);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Horizons, NmpcOcpDerivatives, ::testing::Values(1, 5, 15));
+
+TEST(NmpcOcp, CostAndConstraintsEqualTheTextbookReference) {
+  Params p;
+  p.max_obstacles = 4;
+  std::mt19937 rng(4);
+  CondensedOcp ocp(p);
+  for (int trial = 0; trial < 20; ++trial) {
+    Problem pb = random_problem(p, rng, 4);
+    // Headings across the +-pi seam: the chord cost does not care about 2 pi.
+    if (trial % 2 == 0) {
+      for (int k = 0; k <= p.horizon; ++k) pb.x_ref[k](2) += 2.0 * M_PI * ((k % 3) - 1);
+    }
+    ocp.set_problem(pb);
+    const Eigen::VectorXd U = random_inputs(p, rng);
+    ocp.evaluate(U);
+    EXPECT_NEAR(ocp.cost(), testing::cost_value(p, pb, U), 1e-11 * (1 + ocp.cost()));
+    const Eigen::VectorXd all = testing::constraint_values(p, pb, U);
+    for (int i = 0; i < ocp.num_constraints(); ++i) {
+      const ObstacleConstraint& oc = ocp.constraint(i);
+      EXPECT_NEAR(ocp.constraints()(i), all((oc.stage - 1) * pb.num_obstacles + oc.obstacle), 1e-12);
+    }
+  }
+}
+
+TEST(NmpcOcp, ReachabilityPruningDropsOnlyConstraintsNoBoundedInputCanViolate) {
+  Params p;
+  p.max_obstacles = 8;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  CondensedOcp ocp(p);
+  int dropped = 0, kept = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Problem pb = random_problem(p, rng, 0);
+    std::vector<Eigen::Vector2d> pos, vel;
+    for (int j = 0; j < 8; ++j) {
+      pos.emplace_back(pb.x0(0) + 3 * uni(rng), pb.x0(1) + 3 * uni(rng));
+      vel.emplace_back(uni(rng), uni(rng));
+    }
+    pb.set_obstacles_constant_velocity(8, pos.data(), vel.data(), p.horizon, p.sample_time);
+    ocp.set_problem(pb);
+    std::vector<bool> listed(static_cast<std::size_t>(p.horizon * 8), false);
+    for (int i = 0; i < ocp.num_constraints(); ++i) {
+      listed[static_cast<std::size_t>((ocp.constraint(i).stage - 1) * 8 + ocp.constraint(i).obstacle)] = true;
+    }
+    // Extreme inputs (full speed, full turn, bang-bang) and random ones.
+    for (int u_trial = 0; u_trial < 20; ++u_trial) {
+      Eigen::VectorXd U = random_inputs(p, rng);
+      if (u_trial < 4) {
+        for (int k = 0; k < p.horizon; ++k) {
+          U.segment<2>(2 * k) << ((u_trial & 1) ? 1 : -1) * p.u_max, ((u_trial & 2) ? 1 : -1) * p.r_max * (k % 2);
+        }
+      }
+      const Eigen::VectorXd c = testing::constraint_values(p, pb, U);
+      for (int i = 0; i < c.size(); ++i) {
+        if (!listed[static_cast<std::size_t>(i)]) {
+          EXPECT_GT(c(i), 0.0);
+        }
+      }
+    }
+    for (bool l : listed) (l ? kept : dropped) += 1;
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_GT(kept, 0);
+}
+
+TEST(NmpcOcp, GaussNewtonHessianIsTheExactHessianAtZeroResidual) {
+  // With the reference equal to the rollout of U* (and u_d = U*, u_prev = u*_0), all residuals vanish at U*, where
+  // the Gauss-Newton Hessian equals the true Hessian of J: compare with central differences of the gradient.
+  Params p;
+  p.max_obstacles = 0;
+  p.w_s = 0.0;  // a random U* is not smooth; the smoothing term is quadratic (its Hessian is exact anyway)
+  std::mt19937 rng(6);
+  CondensedOcp ocp(p);
+  const Eigen::VectorXd Ustar = random_inputs(p, rng);
+  Problem pb = random_problem(p, rng, 0);
+  auto xs = testing::rollout(p, pb, Ustar.data());
+  for (int k = 0; k <= p.horizon; ++k) {
+    pb.x_ref[k] << xs[k].x, xs[k].y, xs[k].psi;
+    if (k < p.horizon) pb.u_ref[k] = Ustar.segment<2>(2 * k);
+  }
+  pb.u_prev = Ustar.head<2>();
+  ocp.set_problem(pb);
+  ocp.linearize(Ustar);
+  const Eigen::MatrixXd H = ocp.hessian();
+  EXPECT_LT(ocp.gradient().lpNorm<Eigen::Infinity>(), 1e-12);
+  Eigen::MatrixXd fd(H.rows(), H.cols());
+  const double h = 1e-5;
+  for (int i = 0; i < H.cols(); ++i) {
+    Eigen::VectorXd up = Ustar, dn = Ustar;
+    up(i) += h;
+    dn(i) -= h;
+    ocp.linearize(up);
+    const Eigen::VectorXd gp = ocp.gradient();
+    ocp.linearize(dn);
+    fd.col(i) = (gp - ocp.gradient()) / (2 * h);
+  }
+  EXPECT_LT((H - fd).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + H.lpNorm<Eigen::Infinity>()));
+  EXPECT_LT((H - H.transpose()).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+}  // namespace
+}  // namespace trellis::nmpc
