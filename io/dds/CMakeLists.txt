@@ -1,0 +1,37 @@
+# trellis_dds: the Cyclone DDS transport under the DDS blocks. ROS 2 wire conventions (topics rt/<name>, types
+# <pkg>::msg::dds_::<Name>_, plain CDR, final, keyless); see docs/dds.md.
+if(NOT TRELLIS_WITH_DDS)
+  return()
+endif()
+
+find_package(CycloneDDS REQUIRED)   # target CycloneDDS::ddsc, function idlc_generate() (needs cyclonedds-tools)
+
+# Message types: one IDL file per ROS 2 package. Order matters only for readability; idlc follows #include.
+set(_trellis_idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/builtin_interfaces.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/nav_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/sensor_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/trellis_msgs.idl)
+# DEPENDS (forwarded to idlc_generate_generic): every generated file depends on every IDL file, since they include
+# one another and idlc's custom commands only know their own input.
+idlc_generate(TARGET trellis_dds_idl FILES ${_trellis_idl}
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
+              DEFAULT_EXTENSIBILITY final
+              DEPENDS ${_trellis_idl})
+
+# The generated C type support, compiled without our warning flags (it is not our code).
+add_library(trellis_dds_types STATIC)
+target_link_libraries(trellis_dds_types PRIVATE trellis_dds_idl PUBLIC CycloneDDS::ddsc)
+target_include_directories(trellis_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+set_target_properties(trellis_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(trellis_dds STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/error.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp)
+target_link_libraries(trellis_dds PUBLIC trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
+set_target_properties(trellis_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)

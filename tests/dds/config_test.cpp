@@ -1,0 +1,155 @@
+// Configuration builders, QoS profiles, ROS 2 name mapping, and the errors the wrapper raises.
+#include "tests/dds/test_support.h"
+
+#include <stdexcept>
+
+namespace trellis::dds::test {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(DdsConfig, LoopbackUnicastStaysOnLo) {
+  const std::string x = loopback_config({.discovery_tag = "t1"});
+  EXPECT_TRUE(contains(x, "<NetworkInterface name=\"lo\" multicast=\"false\"/>")) << x;
+  EXPECT_TRUE(contains(x, "<AllowMulticast>false</AllowMulticast>")) << x;
+  EXPECT_TRUE(contains(x, "<Tag>t1</Tag>")) << x;
+  EXPECT_TRUE(contains(x, "<ParticipantIndex>auto</ParticipantIndex>")) << x;
+  EXPECT_TRUE(contains(x, "<MaxAutoParticipantIndex>50</MaxAutoParticipantIndex>")) << x;
+  EXPECT_TRUE(contains(x, "<Peer Address=\"127.0.0.1\"/>")) << x;
+  // Exactly one peer, the loopback address.
+  EXPECT_EQ(x.find("<Peer "), x.rfind("<Peer "));
+}
+
+TEST(DdsConfig, LoopbackMulticastOnLo) {
+  const std::string x = loopback_config({.discovery_tag = "t2", .multicast = true});
+  EXPECT_TRUE(contains(x, "<NetworkInterface name=\"lo\" multicast=\"true\"/>")) << x;
+  EXPECT_FALSE(contains(x, "<Peer ")) << x;
+}
+
+TEST(DdsConfig, TagIsEscaped) {
+  const std::string x = loopback_config({.discovery_tag = "a<b>&\"c'"});
+  EXPECT_TRUE(contains(x, "<Tag>a&lt;b&gt;&amp;&quot;c&apos;</Tag>")) << x;
+  EXPECT_THROW(loopback_config({.discovery_tag = "new\nline"}), std::invalid_argument);
+  EXPECT_THROW(loopback_config({.max_auto_participant_index = 500}), std::invalid_argument);
+}
+
+TEST(DdsConfig, NetworkConfig) {
+  const std::string by_name = network_config({.interface = "wlan0", .multicast = false,
+                                              .peers = {"192.168.131.1", "operator.local"}, .discovery_tag = "husky"});
+  EXPECT_TRUE(contains(by_name, "<NetworkInterface name=\"wlan0\" multicast=\"false\"/>")) << by_name;
+  EXPECT_TRUE(contains(by_name, "<Peer Address=\"192.168.131.1\"/><Peer Address=\"operator.local\"/>")) << by_name;
+  const std::string by_address = network_config({.interface = "192.168.131.20", .multicast = true});
+  EXPECT_TRUE(contains(by_address, "<NetworkInterface address=\"192.168.131.20\" multicast=\"true\"/>"))
+      << by_address;
+  EXPECT_THROW(network_config({.interface = ""}), std::invalid_argument);
+  EXPECT_THROW(network_config({.interface = "wlan0", .multicast = false}), std::invalid_argument);  // no peers
+}
+
+TEST(DdsConfig, UniqueTags) {
+  EXPECT_NE(unique_discovery_tag("x"), unique_discovery_tag("x"));
+  EXPECT_EQ(unique_discovery_tag("prefix").rfind("prefix-", 0), 0u);
+}
+
+TEST(DdsQos, RosProfiles) {
+  const QosProfile d = QosProfile::ros_default();
+  EXPECT_EQ(d.reliability, Reliability::Reliable);
+  EXPECT_EQ(d.durability, Durability::Volatile);
+  EXPECT_EQ(d.history, History::KeepLast);
+  EXPECT_EQ(d.depth, 10);
+  const QosProfile s = QosProfile::sensor_data();
+  EXPECT_EQ(s.reliability, Reliability::BestEffort);
+  EXPECT_EQ(s.durability, Durability::Volatile);
+  EXPECT_EQ(s.history, History::KeepLast);
+  EXPECT_EQ(s.depth, 5);
+  EXPECT_EQ(QosProfile::from_name("sensor_data").reliability, Reliability::BestEffort);
+  EXPECT_EQ(QosProfile::from_name("default").depth, 10);
+  EXPECT_THROW(QosProfile::from_name("fast"), std::invalid_argument);
+  EXPECT_THROW(make_qos(QosProfile::ros_default().with_depth(0)), std::invalid_argument);
+}
+
+TEST(DdsQos, CycloneQosCarriesTheProfile) {
+  const QosPtr q = make_qos(QosProfile::sensor_data());
+  dds_reliability_kind_t rel;
+  dds_duration_t blocking;
+  ASSERT_TRUE(dds_qget_reliability(q.get(), &rel, &blocking));
+  EXPECT_EQ(rel, DDS_RELIABILITY_BEST_EFFORT);
+  dds_history_kind_t hist;
+  int32_t depth;
+  ASSERT_TRUE(dds_qget_history(q.get(), &hist, &depth));
+  EXPECT_EQ(hist, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(depth, 5);
+  uint32_t n = 0;
+  dds_data_representation_id_t* reps = nullptr;
+  ASSERT_TRUE(dds_qget_data_representation(q.get(), &n, &reps));
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(reps[0], DDS_DATA_REPRESENTATION_XCDR1);
+  dds_free(reps);
+}
+
+TEST(DdsNames, RosTopicNames) {
+  EXPECT_EQ(ros_topic_to_dds("cmd_vel"), "rt/cmd_vel");
+  EXPECT_EQ(ros_topic_to_dds("/cmd_vel"), "rt/cmd_vel");
+  EXPECT_EQ(ros_topic_to_dds("/a200_0000/cmd_vel"), "rt/a200_0000/cmd_vel");
+  for (const char* bad : {"", "/", "a//b", "a/", "1abc", "a/2b", "cmd-vel", "cmd vel", "~/x"}) {
+    EXPECT_THROW(ros_topic_to_dds(bad), Error) << bad;
+  }
+  try {
+    ros_topic_to_dds("cmd-vel");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_BAD_PARAMETER);
+    EXPECT_TRUE(contains(e.what(), "cmd-vel")) << e.what();
+    EXPECT_TRUE(contains(e.what(), dds_strretcode(DDS_RETCODE_BAD_PARAMETER))) << e.what();
+  }
+}
+
+TEST(DdsErrors, InvalidDomainId) {
+  try {
+    Participant p(300);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_BAD_PARAMETER);
+    EXPECT_TRUE(contains(e.what(), "domain 300")) << e.what();
+    EXPECT_TRUE(contains(e.what(), dds_strretcode(DDS_RETCODE_BAD_PARAMETER))) << e.what();
+  }
+  EXPECT_THROW(Domain(kMaxDomainId + 1, loopback_config({.discovery_tag = "x"})), Error);
+}
+
+TEST(DdsErrors, InvalidConfiguration) {
+  try {
+    Domain d(191, "<CycloneDDS><Domain Id=\"any\"><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>");
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_LT(e.code(), 0);
+    EXPECT_TRUE(contains(e.what(), "create domain 191")) << e.what();
+    EXPECT_TRUE(contains(e.what(), dds_strretcode(e.code()))) << e.what();
+  }
+}
+
+TEST(DdsErrors, DomainTwiceInOneProcess) {
+  TestDomain d(192);
+  try {
+    Domain again(192, loopback_config({.discovery_tag = d.tag}));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_PRECONDITION_NOT_MET) << e.what();
+    EXPECT_TRUE(contains(e.what(), "share")) << e.what();
+  }
+}
+
+TEST(DdsErrors, TopicTypeMismatch) {
+  TestDomain d(193);
+  Participant p(d.domain);
+  Topic<m::Twist> twist(p, "trellis_test/mismatch");
+  try {
+    Topic<m::Joy> joy(p, "trellis_test/mismatch");
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_LT(e.code(), 0);
+    EXPECT_TRUE(contains(e.what(), "rt/trellis_test/mismatch")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "sensor_msgs::msg::dds_::Joy_")) << e.what();
+    EXPECT_TRUE(contains(e.what(), dds_strretcode(e.code()))) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace trellis::dds::test
