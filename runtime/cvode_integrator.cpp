@@ -1,6 +1,8 @@
 // CVODE (SUNDIALS 6.4) between major steps: Adams with a fixed-point nonlinear solver for non-stiff plants,
-// BDF with a dense Newton solver for stiff ones. A stop time is set for every interval (6.4.1 clears it once
-// reached), and CVodeReInit restarts the method after discontinuities while keeping the other settings.
+// BDF with a dense Newton solver for stiff ones. CVodeReInit restarts the method where the inputs of the
+// continuous part jump, keeping the other settings. No stop time is set: while the inputs stay the same CVODE may
+// step past the next major step and interpolate back to it (its steps stay long), and where they change the
+// restart discards whatever it computed beyond that time.
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -64,7 +66,6 @@ class CvodeIntegrator final : public Integrator {
   }
 
   void advance(double t_next, double* x) override {
-    check(CVodeSetStopTime(memory_, t_next), "CVodeSetStopTime");
     double reached = t_;
     const int flag = CVode(memory_, t_next, y_, &reached, CV_NORMAL);
     if (flag < 0) {

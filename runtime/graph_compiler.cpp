@@ -11,6 +11,7 @@
 
 #include "runtime/compiled_graph.h"
 #include "runtime/param_convert.h"
+#include "runtime/text_util.h"
 #include "runtime/yaml_util.h"
 
 namespace trellis {
@@ -330,17 +331,10 @@ void Compiler::instantiate() {
 int Compiler::block_named(const std::string& name, const SourceLoc& loc) {
   const auto it = index_.find(name);
   if (it != index_.end()) return it->second;
-  std::string hint;
-  std::size_t best = 4;
-  for (const auto& [n, i] : index_) {
-    // A cheap closeness test: same length and at most two different characters, or one is a prefix.
-    std::size_t diff = n.size() == name.size() ? 0 : 99;
-    for (std::size_t k = 0; diff < 99 && k < n.size(); ++k) diff += n[k] != name[k];
-    if (diff < best) {
-      best = diff;
-      hint = " (did you mean '" + n + "'?)";
-    }
-  }
+  std::vector<std::string> names;
+  for (const auto& entry : index_) names.push_back(entry.first);
+  const auto close = closest_matches(name, names, 1);
+  const std::string hint = close.empty() ? "" : " (did you mean '" + close.front() + "'?)";
   sink_.error(loc, "the graph has no block '" + name + "'" + hint);
   return -1;
 }
@@ -394,6 +388,7 @@ void Compiler::resolve_widths() {
         sink_.error(w.spec->from.loc, "element selection '" + w.spec->from.str() + "' is outside the port, which has " +
                                           std::to_string(source_width) + " elements");
         slice_reported[i] = true;
+        failed_[w.to_block] = true;  // its width cannot be known: say nothing more about it
         continue;
       }
       int& dst = g_->blocks[w.to_block].in_width[w.to_port];
@@ -454,7 +449,7 @@ void Compiler::check_inputs() {
       if (cb.in_writer[i] >= 0) continue;
       if (!in.optional) {
         sink_.error(cb.loc, "input '" + cb.name + "." + in.name + "' (" + cb.type->name + ", " +
-                                (in.width > 0 ? std::to_string(in.width) : std::string("any")) + " wide" +
+                                (in.width > 0 ? std::to_string(in.width) + " wide" : std::string("of any width")) +
                                 (in.doc.empty() ? "" : ": " + in.doc) + ") is not connected");
       } else if (in.width < 0) {
         sink_.error(cb.loc, "optional input '" + cb.name + "." + in.name + "' has no fixed width; connect it");

@@ -1,5 +1,6 @@
 // Classic fixed-step RK4, for comparison with CVODE and for plants where a fixed step is wanted.
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -11,14 +12,18 @@ namespace {
 class Rk4Integrator final : public Integrator {
  public:
   Rk4Integrator(int n, const SolverSettings& settings, Derivative f)
-      : n_(n), substeps_(settings.substeps), f_(f), k1_(n), k2_(n), k3_(n), k4_(n), trial_(n) {}
+      : n_(n), substeps_(settings.substeps), f_(f), x_(n), k1_(n), k2_(n), k3_(n), k4_(n), trial_(n) {}
 
   void reset(double t, const double*) override {
     t_ = t;
     ++stats_.resets;
   }
 
-  void advance(double t_next, double* x) override {
+  void advance(double t_next, double* x_out) override {
+    // The state is kept in a buffer of our own: evaluating f writes the trial states into the graph's state
+    // vector, which may be the very array passed in.
+    std::copy(x_out, x_out + n_, x_.begin());
+    double* x = x_.data();
     const double h = (t_next - t_) / substeps_;
     for (int s = 0; s < substeps_; ++s) {
       // The last substep lands exactly on t_next, so major-step times never drift.
@@ -35,6 +40,7 @@ class Rk4Integrator final : public Integrator {
       for (int i = 0; i < n_; ++i) x[i] += step / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
       ++stats_.steps;
     }
+    std::copy(x_.begin(), x_.end(), x_out);
     t_ = t_next;
   }
 
@@ -51,7 +57,7 @@ class Rk4Integrator final : public Integrator {
   int n_;
   int substeps_;
   Derivative f_;
-  std::vector<double> k1_, k2_, k3_, k4_, trial_;
+  std::vector<double> x_, k1_, k2_, k3_, k4_, trial_;
   double t_ = 0.0;
   IntegratorStats stats_;
 };

@@ -1,0 +1,136 @@
+// Every class of graph error, each from a bad graph file: the message says what is wrong, and it points at the
+// line and column where the user must look.
+
+#include <gtest/gtest.h>
+
+#include "runtime/compiled_graph.h"
+
+namespace trellis {
+namespace {
+
+struct BadGraph {
+  const char* file;      // under tests/runtime/bad_graphs/
+  const char* position;  // "line:column" of the diagnostic
+  const char* message;   // a part of its text
+};
+
+std::ostream& operator<<(std::ostream& os, const BadGraph& b) { return os << b.file; }
+
+class BadGraphTest : public ::testing::TestWithParam<BadGraph> {};
+
+TEST_P(BadGraphTest, ReportsTheProblemWhereItWasWritten) {
+  const BadGraph& bad = GetParam();
+  const std::string path = std::string("tests/runtime/bad_graphs/") + bad.file;
+  try {
+    compile_graph(load_graph(path));
+    FAIL() << path << " was accepted";
+  } catch (const GraphError& e) {
+    bool found = false;
+    std::string all;
+    for (const auto& d : e.diagnostics()) {
+      all += d.str() + "\n";
+      const std::string where = std::to_string(d.where.line) + ":" + std::to_string(d.where.column);
+      if (where == bad.position && d.message.find(bad.message) != std::string::npos) found = true;
+    }
+    EXPECT_TRUE(found) << "expected '" << bad.message << "' at " << bad.position << ", got:\n" << all;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Validation, BadGraphTest,
+    ::testing::Values(
+        BadGraph{"unknown_block_type.yaml", "4:11", "unknown block type 'math.gian' (did you mean: math.gain"},
+        BadGraph{"unknown_parameter.yaml", "5:32", "has no parameter 'gain' (its parameters: value)"},
+        BadGraph{"missing_parameter.yaml", "3:3", "needs parameter 'gain': a real number"},
+        BadGraph{"wrong_value_type.yaml", "6:14", "parameter 'value' = 'fast' is not a list"},
+        BadGraph{"out_of_range.yaml", "8:22", "parameter 'widths' = 0 is out of range: expected a list of at least 1 real numbers in [1, 1000000]"},
+        BadGraph{"unknown_port.yaml", "8:5", "block 'c' (sources.constant) has no output 'out'; its outputs: y"},
+        BadGraph{"width_mismatch.yaml", "9:5", "width mismatch: 'command.y' carries 3 elements but input 'robot.u'"},
+        BadGraph{"unconnected_input.yaml", "3:3", "input 'robot.u' (plant.unicycle, 2 wide"},
+        BadGraph{"two_writers.yaml", "11:5", "input 'k.u' already has a writer ('a.y', wired at"},
+        BadGraph{"algebraic_loop.yaml", "6:3", "algebraic loop: add -> half -> limit -> add"},
+        BadGraph{"include_cycle.yaml", "3:14", "include cycle: "},
+        BadGraph{"unreadable_include.yaml", "4:14", "cannot read included file"},
+        BadGraph{"yaml_syntax.yaml", "5:26", "YAML syntax"},
+        BadGraph{"unknown_top_key.yaml", "5:1", "unknown key 'wire' in a graph"},
+        BadGraph{"bad_wire_syntax.yaml", "8:5", "a wire is written 'source.port -> destination.port"},
+        BadGraph{"bad_sample_time.yaml", "5:18", "bad sample_time 'sometimes'"},
+        BadGraph{"rate_not_multiple.yaml", "3:3", "is not a whole multiple of clock.base_period 1/100 s"},
+        BadGraph{"missing_duration.yaml", "1:1", "no clock.duration"},
+        BadGraph{"unknown_block_in_wire.yaml", "9:5", "the graph has no block 'robo' (did you mean 'robot'?)"},
+        BadGraph{"slice_outside_port.yaml", "12:5", "'robot.pose[2:4]' is outside the port, which has 3 elements"},
+        BadGraph{"fixed_sample_time.yaml", "8:18", "has a fixed sample time (continuous)"},
+        BadGraph{"missing_export.yaml", "8:5", "subsystem 'scaled' exports no input 'input' (it exports: u)"},
+        BadGraph{"duplicate_block.yaml", "5:3", "block 'c' is defined twice"},
+        BadGraph{"wire_into_output.yaml", "8:5", "('y' is an output; a wire ends at an input)"},
+        BadGraph{"wrong_sum_widths.yaml", "9:3", "inputs 'u1' (2 wide) and 'u2' (3 wide) of block 's'"}));
+
+TEST(BadGraph, OutOfRangeNamesTheFieldAndItsRange) {
+  try {
+    compile_graph(load_graph_text("clock: {base_period: 0.01, duration: 1}\n"
+                                  "solver: {rtol: -1}\n"
+                                  "blocks:\n  c: {type: sources.clock}\n",
+                                  "inline.yaml", "."));
+    FAIL();
+  } catch (const GraphError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    EXPECT_EQ(e.diagnostics()[0].where.str(), "inline.yaml:2:16");
+    EXPECT_NE(e.diagnostics()[0].message.find("'solver.rtol' = -1 is out of range: expected a real number in (0, inf)"),
+              std::string::npos)
+        << e.diagnostics()[0].message;
+  }
+}
+
+TEST(BadGraph, UnreadableFileIsReportedWithItsPath) {
+  try {
+    load_graph("tests/runtime/bad_graphs/does_not_exist.yaml");
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read graph file 'tests/runtime/bad_graphs/does_not_exist.yaml'"),
+              std::string::npos);
+  }
+}
+
+TEST(BadGraph, ReportsEveryProblemAtOnce) {
+  try {
+    compile_graph(load_graph_text("clock: {base_period: 0.01, duration: 1}\n"
+                                  "blocks:\n"
+                                  "  a: {type: math.gian}\n"
+                                  "  b: {type: sources.constant, params: {valu: 1}}\n",
+                                  "inline.yaml", "."));
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 2u) << e.what();
+  }
+}
+
+TEST(BadGraph, OverrideOfUnknownBlockIsAnError) {
+  LoadOptions options;
+  options.sets = {"robto.initial_pose=[0, 0, 0]"};
+  try {
+    load_graph("graphs/examples/unicycle_circle.yaml", options);
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set robto.initial_pose=[0, 0, 0]: error: override of 'robto.initial_pose': "
+                                         "the graph has no block 'robto'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BadGraph, OverrideWithBadValueNamesTheCommandLine) {
+  LoadOptions options;
+  options.sets = {"robot.initial_pose=[0, 0]"};
+  try {
+    compile_graph(load_graph("graphs/examples/unicycle_circle.yaml", options));
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set robot.initial_pose=[0, 0]: error: block 'robot' (plant.unicycle): "
+                                         "parameter 'initial_pose' has 2 elements; expected a list of 3 real numbers"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace trellis

@@ -1,0 +1,82 @@
+// The trellis executable: exit codes, messages, and that a bad graph never starts a run.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result trellis(const std::string& arguments) {
+  const std::string command = std::string(TRELLIS_CLI) + " " + arguments + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+TEST(Cli, CheckAcceptsAGoodGraph) {
+  const Result r = trellis("check graphs/examples/unicycle_circle.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("unicycle_circle: ok: 2 blocks"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BadGraphExitsWithStatusTwoAndTheLocation) {
+  const Result r = trellis("check tests/runtime/bad_graphs/width_mismatch.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("tests/runtime/bad_graphs/width_mismatch.yaml:9:5: error: width mismatch"), std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, BadGraphNeverStartsARun) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_bad_run";
+  fs::remove_all(dir);
+  const Result r = trellis("run tests/runtime/bad_graphs/algebraic_loop.yaml -o " + dir.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("nothing was run"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(Cli, RunWritesLogMetricsResolvedGraphAndPlots) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_run";
+  fs::remove_all(dir);
+  const Result r = trellis("run graphs/examples/unicycle_circle.yaml --set clock.duration=2 -o " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"signals.csv", "metrics.json", "graph.yaml", "trajectory.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+}
+
+TEST(Cli, BlocksListsAndDocumentsTypes) {
+  const Result list = trellis("blocks");
+  EXPECT_EQ(list.status, 0);
+  EXPECT_NE(list.output.find("plant.unicycle"), std::string::npos);
+  const Result doc = trellis("blocks math.saturation");
+  EXPECT_EQ(doc.status, 0);
+  EXPECT_NE(doc.output.find("lower"), std::string::npos);
+  EXPECT_NE(doc.output.find("in  u"), std::string::npos) << doc.output;
+  EXPECT_EQ(trellis("blocks no.such").status, 1);
+}
+
+TEST(Cli, DrawShowsSubsystemsAsClusters) {
+  const Result r = trellis("draw tests/runtime/graphs/with_subsystem.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("subgraph \"cluster_first\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"first/twice\":o0 -> \"second/twice\":i0"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnknownCommandIsAUsageError) { EXPECT_EQ(trellis("fly").status, 1); }
+
+}  // namespace

@@ -1,0 +1,130 @@
+// Loading graphs: subsystems, overrides from files and the command line, inferred widths and sample times, and
+// the resolved graph.yaml that reproduces a run.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/compiled_graph.h"
+#include "runtime/graph_writer.h"
+#include "runtime/simulator.h"
+
+namespace trellis {
+namespace {
+
+double signal(const CompiledGraph& g, const std::string& ref_text, int element = 0) {
+  std::string why;
+  const auto ref = parse_port_ref(ref_text, {}, why);
+  return g.signals[g.resolve_output(*ref).first + element];
+}
+
+void run_ticks(CompiledGraph& g, int ticks) {
+  Simulator sim(g);
+  sim.initialize();
+  for (int i = 0; i < ticks && sim.step(); ++i) {
+  }
+}
+
+TEST(Subsystems, AreFlattenedWithPrefixedNamesAndInstanceParameters) {
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml"));
+  EXPECT_GE(g->find_block("first/twice"), 0);
+  EXPECT_GE(g->find_block("second/twice"), 0);
+  run_ticks(*g, 1);
+  // c = [1, 2]; first doubles, second (k = 3) triples.
+  EXPECT_DOUBLE_EQ(signal(*g, "first/twice.y", 1), 4.0);
+  EXPECT_DOUBLE_EQ(signal(*g, "second/twice.y", 0), 6.0);
+  EXPECT_DOUBLE_EQ(signal(*g, "second/twice.y", 1), 12.0);
+  // Exported outputs are logged under the internal names.
+  ASSERT_EQ(g->log_columns.size(), 4u);
+  EXPECT_EQ(g->log_columns[0].name, "second/twice.y[0]");
+}
+
+TEST(Overrides, SetAndParameterFilesApplyInOrder) {
+  const std::string file = (std::filesystem::temp_directory_path() / "trellis_override_test.yaml").string();
+  std::ofstream(file) << "second/twice:\n  k: 5\nc.value: [2, 0]\n";
+  LoadOptions options;
+  options.override_files = {file};
+  options.sets = {"second/twice.k=7", "clock.duration=0.5"};
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml", options));
+  run_ticks(*g, 1);
+  EXPECT_DOUBLE_EQ(signal(*g, "second/twice.y", 0), 2.0 * 2.0 * 7.0);  // the command line wins over the file
+  EXPECT_EQ(g->final_tick, 50);
+}
+
+TEST(Overrides, NamingASubsystemInsteadOfABlockIsExplained) {
+  LoadOptions options;
+  options.sets = {"second.k=3"};
+  try {
+    load_graph("tests/runtime/graphs/with_subsystem.yaml", options);
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("'second' is a subsystem; name a block inside it, e.g. 'second/<block>.k'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Widths, AreInferredThroughInheritingBlocks) {
+  auto g = compile_graph(load_graph_text(R"(
+clock: {base_period: 0.1, duration: 1}
+blocks:
+  c: {type: sources.constant, params: {value: [1, 2, 3]}}
+  k: {type: math.gain, params: {k: 2}}
+  s: {type: math.saturation, params: {lower: [0], upper: [5]}}
+  m: {type: math.gain, params: {k: [[1, 1, 1]]}}
+wires:
+  - c.y -> k.u
+  - k.y -> s.u
+  - s.y -> m.u
+)",
+                                         "inline.yaml", "."));
+  const int s = g->find_block("s");
+  EXPECT_EQ(g->blocks[s].out_width[0], 3);
+  run_ticks(*g, 1);
+  EXPECT_DOUBLE_EQ(signal(*g, "m.y"), 2.0 + 4.0 + 5.0);  // 6 saturates at 5
+}
+
+TEST(SampleTimes, AreInheritedFromDriversAndSourcesRunAtTheBaseRate) {
+  auto g = compile_graph(load_graph_text(R"(
+clock: {duration: 1}
+blocks:
+  fast: {type: sources.clock, sample_time: 0.01}
+  slow: {type: math.zero_order_hold, sample_time: {period: 0.1, offset: 0.05}}
+  follows_slow: {type: math.gain}
+  step: {type: sources.step}
+  constant: {type: sources.constant}
+  scaled_constant: {type: math.gain}
+  mixed: {type: math.sum}
+wires:
+  - fast.t -> slow.u
+  - slow.y -> follows_slow.u
+  - constant.y -> scaled_constant.u
+  - fast.t -> mixed.u1
+  - slow.y -> mixed.u2
+)",
+                                         "inline.yaml", "."));
+  auto st = [&](const char* name) { return g->blocks[g->find_block(name)].sample_time; };
+  EXPECT_EQ(g->base_period, (Rational{1, 100}));
+  EXPECT_EQ(st("follows_slow"), SampleTime::periodic({1, 20}));  // gcd of period 0.1 and offset 0.05
+  EXPECT_EQ(st("step"), SampleTime::periodic({1, 100}));
+  EXPECT_EQ(st("scaled_constant"), SampleTime::constant());
+  EXPECT_EQ(st("mixed"), SampleTime::periodic({1, 100}));
+}
+
+TEST(ResolvedGraph, RunsAgainWithTheSameResult) {
+  LoadOptions options;
+  options.sets = {"second/twice.k=4"};
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml", options));
+  const std::string resolved = resolved_graph_yaml(*g);
+  auto again = compile_graph(load_graph_text(resolved, "graph.yaml", "."));
+  run_ticks(*g, 3);
+  run_ticks(*again, 3);
+  EXPECT_EQ(g->signals, again->signals);
+  EXPECT_EQ(again->blocks.size(), g->blocks.size());
+  EXPECT_EQ(resolved_graph_yaml(*again).substr(resolved_graph_yaml(*again).find("name:")),
+            resolved.substr(resolved.find("name:")));
+}
+
+}  // namespace
+}  // namespace trellis

@@ -1,0 +1,38 @@
+// Block types that exist only in the test binaries: one with a required parameter, and a counter of sample hits.
+
+#include "runtime/registry.h"
+
+namespace trellis {
+namespace {
+
+class NeedsGainBlock final : public Block {
+ public:
+  NeedsGainBlock(const Params& p, Declarations& d) : gain_(p.real("gain")) { y_ = d.output("y", 1, "the gain"); }
+  void output(const Tick&) override { out(y_)[0] = gain_; }
+
+ private:
+  double gain_;
+  OutputPort y_;
+};
+
+// Counts its own sample hits in a discrete state: y = [number of updates so far, time of the last output].
+class CounterBlock final : public Block {
+ public:
+  CounterBlock(const Params&, Declarations& d) {
+    y_ = d.output("y", 2, "[hits before this one, time of this hit]");
+    d.discrete_states(1);
+  }
+  void output(const Tick& tick) override { out<2>(y_) = Eigen::Vector2d(discrete_state()[0], tick.t); }
+  void update(const Tick&) override { discrete_state()[0] += 1.0; }
+
+ private:
+  OutputPort y_;
+};
+
+TRELLIS_REGISTER_BLOCK((BlockType{"test.needs_gain", "Test block with a required parameter.", "",
+                                  {param::real("gain", 0, "", "a gain").required()}, factory_of<NeedsGainBlock>()}));
+TRELLIS_REGISTER_BLOCK((BlockType{"test.counter", "Test block counting its sample hits.", "", {},
+                                  factory_of<CounterBlock>()}));
+
+}  // namespace
+}  // namespace trellis
