@@ -73,6 +73,8 @@ class Declarations {
   OutputPort output_like(std::string name, InputPort same_width_as, std::string doc);
   void continuous_states(int n) { continuous_states_ = n; }
   void discrete_states(int n) { discrete_states_ = n; }
+  // As many discrete states as the (resolved) width of an input.
+  void discrete_states_like(InputPort p) { discrete_states_of_input_ = p.index; }
   // The default sample time; unless `user_may_override` is false, YAML's `sample_time:` replaces it.
   void sample_time(SampleTime st, bool user_may_override = true) {
     sample_time_ = st;
@@ -87,6 +89,7 @@ class Declarations {
   const std::vector<OutputDecl>& outputs() const { return outputs_; }
   int continuous_states() const { return continuous_states_; }
   int discrete_states() const { return discrete_states_; }
+  int discrete_states_of_input() const { return discrete_states_of_input_; }  // -1: fixed count
   SampleTime sample_time() const { return sample_time_; }
   bool sample_time_overridable() const { return sample_time_overridable_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -97,6 +100,7 @@ class Declarations {
   std::vector<OutputDecl> outputs_;
   int continuous_states_ = 0;
   int discrete_states_ = 0;
+  int discrete_states_of_input_ = -1;
   SampleTime sample_time_ = SampleTime::inherited();
   bool sample_time_overridable_ = true;
   std::vector<std::string> warnings_;

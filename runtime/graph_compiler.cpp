@@ -618,7 +618,8 @@ void Compiler::resolve_sample_times() {
     if (cb.sample_time.kind == Kind::Inherited) {
       sink_.error(cb.loc, "cannot infer a sample time for block '" + cb.name + "' (its inputs form a loop of inherited "
                           "sample times); set 'sample_time'");
-    } else if (cb.sample_time.kind == Kind::Constant && cb.decl.discrete_states() > 0) {
+    } else if (cb.sample_time.kind == Kind::Constant &&
+               (cb.decl.discrete_states() > 0 || cb.decl.discrete_states_of_input() >= 0)) {
       sink_.error(cb.loc, "block '" + cb.name + "' has discrete states but only constant inputs, so it would never "
                           "update; set its 'sample_time'");
     } else if (cb.sample_time.kind == Kind::Periodic) {
@@ -674,7 +675,8 @@ void Compiler::bind() {
     for (std::size_t i = 0; i < b.in_width.size(); ++i)
       if (b.in_writer[i] < 0) zeros = std::max(zeros, b.in_width[i]);
     b.nxc = b.decl.continuous_states();
-    b.nxd = b.decl.discrete_states();
+    const int states_of = b.decl.discrete_states_of_input();
+    b.nxd = states_of >= 0 ? b.in_width[states_of] : b.decl.discrete_states();
     b.xc_offset = nxc;
     b.xd_offset = nxd;
     nxc += b.nxc;
