@@ -18,7 +18,9 @@ std::string number(double v) {
 }  // namespace
 
 std::string Interval::describe() const {
-  return std::string(lo_closed ? "[" : "(") + number(lo) + ", " + number(hi) + (hi_closed ? "]" : ")");
+  const bool lo_bracket = !lo_open && !std::isinf(lo);
+  const bool hi_bracket = !hi_open && !std::isinf(hi);
+  return std::string(lo_bracket ? "[" : "(") + number(lo) + ", " + number(hi) + (hi_bracket ? "]" : ")");
 }
 
 std::string describe_value(double value, const char* unit) {

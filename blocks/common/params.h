@@ -16,24 +16,23 @@ namespace trellis::laws {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A real interval with open or closed ends; NaN is never contained.
+// A real interval with open or closed ends; NaN is never contained. Same fields and meaning as the runtime's
+// trellis::Interval (runtime/param.h), so a block wrapper converts it field by field: {lo, hi, lo_open, hi_open}.
 struct Interval {
   double lo = -kInf;
   double hi = kInf;
-  bool lo_closed = false;
-  bool hi_closed = false;
+  bool lo_open = false;
+  bool hi_open = false;
 
-  static constexpr Interval open(double lo, double hi) { return {lo, hi, false, false}; }
-  static constexpr Interval closed(double lo, double hi) { return {lo, hi, true, true}; }
-  static constexpr Interval open_closed(double lo, double hi) { return {lo, hi, false, true}; }
-  static constexpr Interval closed_open(double lo, double hi) { return {lo, hi, true, false}; }
-  static constexpr Interval positive() { return {0.0, kInf, false, false}; }
-  static constexpr Interval non_negative() { return {0.0, kInf, true, false}; }
-  static constexpr Interval at_least(double lo) { return {lo, kInf, true, false}; }
+  static constexpr Interval open(double lo, double hi) { return {lo, hi, true, true}; }
+  static constexpr Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static constexpr Interval positive() { return {0.0, kInf, true, true}; }      // (0, inf)
+  static constexpr Interval non_negative() { return {0.0, kInf, false, true}; } // [0, inf)
+  static constexpr Interval at_least(double lo) { return {lo, kInf, false, true}; }
 
   constexpr bool contains(double v) const {
-    const bool above = lo_closed ? v >= lo : v > lo;
-    const bool below = hi_closed ? v <= hi : v < hi;
+    const bool above = lo_open ? v > lo : v >= lo;
+    const bool below = hi_open ? v < hi : v <= hi;
     return above && below;  // false for NaN
   }
   // "(0, inf)", "[1, 10]", ...

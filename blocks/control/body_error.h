@@ -20,7 +20,7 @@ struct BodyError {
 BodyError body_frame_error(const Pose2& desired, const Pose2& actual);
 
 // Planar norm of the body-frame position error ||e_xy|| = sqrt(x~_b^2 + y~_b^2) [m], used by Eqs. (42)-(43);
-// equal to the world-frame error (47) because (7) is a rotation.
+// equal to the world-frame error of Eq. (47) because (7) is a rotation.
 double planar_error_norm(const BodyError& e);
 
 }  // namespace trellis::laws

@@ -113,9 +113,19 @@ GainGuaranteeReport check_gain_guarantees(const TrackingGains& gains, const Lamb
          << ", " << rep.lambda_max << "] (worst error, c = " << scaling.c << ").";
       break;
     case Theorem2Status::given_up:
-      os << "GIVEN UP for every lambda in (1, " << rep.lambda_max << "] (conditions need lambda > "
-         << rep.lambda_star << "; c = " << scaling.c << ").";
+      os << "GIVEN UP for every lambda in (1, " << rep.lambda_max << "] (";
+      if (std::isinf(rep.lambda_star)) {
+        os << "k_x <= 1/2: no lambda satisfies them";
+      } else {
+        os << "they need lambda > " << rep.lambda_star;
+      }
+      os << "; c = " << scaling.c << ").";
       break;
+  }
+  if (rep.theorem2 != Theorem2Status::not_needed) {
+    os << "\nRe-derived (docs/paper.md, Theorem 2): k_x > 1/2 and k_psi > 1/2 already make lambda decrease up to "
+          "the disturbance term: "
+       << (rep.theorem1 ? "holds." : "GIVEN UP.");
   }
   rep.text = os.str();
   return rep;

@@ -55,14 +55,18 @@ struct CommandBounds {
 };
 CommandBounds scaled_command_bounds(const ReferenceRates& ref, const TrackingGains& gains, double c);
 
-// Derived: time derivative of lambda (17) along the undisturbed closed loop (8) with (18), while V > c:
+// Derived (replaces Eqs. (21), (22), (25), which print lambda where lambda_dot is meant): time derivative of
+// lambda (17) along the undisturbed closed loop (8) with (18), while V > c:
 //   lambda_dot = -(k_x x~^2 + k_psi sin^2 psi~) / (lambda sqrt((1 - cos psi~)^2 + 2c(x~^2 + y~^2))) <= 0.
 double lambda_rate_closed_loop(const BodyError& e, const TrackingGains& gains, double lambda, double c);
 
-// Which stability guarantee a gain set keeps (open point 7), for a worst error of interest.
+// Which stability guarantee a gain set keeps (open point 7), for a worst error of interest: Eq. (14) for
+// Theorem 1, Eqs. (24), (25) for Theorem 2.
 //   Theorem 1 (law (6), V <= c):              k_x > 1/2 and k_psi > 1/2.
 //   Theorem 2 (law (18), V > c, lambda > 1):  k_x > 1/2 + 1/(2 lambda^3) and k_psi > 1/(2 lambda),
 //   which holds exactly for lambda > lambda_star = max((2 k_x - 1)^(-1/3), 1/(2 k_psi)) (inf if k_x <= 1/2).
+// The report checks the printed conditions and adds the re-derived one (docs/paper.md): Theorem 1's gains
+// suffice for Theorem 2 as well.
 enum class Theorem2Status {
   not_needed,    // the worst error has V <= c: the scaling never activates
   holds,         // conditions hold for every lambda in (1, lambda_max]
@@ -75,7 +79,7 @@ struct GainGuaranteeReport {
   Theorem2Status theorem2 = Theorem2Status::not_needed;
   double lambda_max = 1.0;   // lambda (19) of the worst error
   double lambda_star = 1.0;  // Theorem 2 holds for lambda > lambda_star (inf: never)
-  std::string text;          // one line per theorem, printable as a loader warning
+  std::string text;          // one line per finding, printable as a loader warning
   bool all_hold() const { return theorem1 && (theorem2 == Theorem2Status::not_needed || theorem2 == Theorem2Status::holds); }
 };
 

@@ -44,6 +44,11 @@ struct HumanIntent {
   double V_hpsi = 0.0;  // Eq. (38)
 };
 
+// Eq. (33): the automatic input u_a = u_lambda + u_o (tracking law (18) plus collision avoidance (32)).
+inline VelocityCommand automatic_input(const VelocityCommand& u_lambda, const VelocityCommand& u_o) {
+  return VelocityCommand{u_lambda.u + u_o.u, u_lambda.r + u_o.r};
+}
+
 // Eqs. (37), (38): V_hx = k_s x~_h^2 / 2, V_hpsi = k_s psi~_h^2 / 2, x~_h = u_m - u_joy, psi~_h = r_m - r_joy.
 HumanIntent human_intent(const StickPosition& target, const StickPosition& stick, double k_s);
 
