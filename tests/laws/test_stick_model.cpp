@@ -69,7 +69,7 @@ TEST(laws_stick_model, EndStopsLimitTheMeasuredPosition) {
 }
 
 TEST(laws_stick_model, NaturalFrequencyOfTableIVStiffness) {
-  // Released, undamped check: a small step settles with the damped period 2 pi / (omega_n sqrt(1 - zeta^2)).
+  // Released, lightly damped: the first peak of a small step comes at half the damped period 2 pi / (omega_n sqrt(1 - zeta^2)).
   StickAxisParams p;
   p.damping_ratio = 0.05;
   StickAxisState s{0.0, 0.0};
