@@ -39,7 +39,7 @@ double complementarity(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::
 
 QpSolver::QpSolver(int n, int m_max) : n_(n), m_max_(m_max), llt_(n) {
   const int m = std::max(m_max, 1);
-  for (Eigen::VectorXd* v : {&d_, &tl_, &tu_, &ll_, &lu_, &rd_, &rl_, &ru_, &cl_, &cu_, &dd_, &dtl_, &dtu_, &dll_,
+  for (Eigen::VectorXd* v : {&d_, &tl_, &tu_, &ll_, &lu_, &rd_, &rl_, &ru_, &cl_, &cu_, &dd_, &bak_dd_, &dtl_, &dtu_, &dll_,
                              &dlu_, &add_tl_, &add_tu_, &add_ll_, &add_lu_, &Dl_, &Du_, &rhs_, &wrk_n_}) {
     v->setZero(n);
   }
@@ -122,6 +122,67 @@ void QpSolver::direction(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   }
 }
 
+void QpSolver::centrality(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& l,
+                          const Eigen::Ref<const Eigen::VectorXd>& dt, const Eigen::Ref<const Eigen::VectorXd>& dl,
+                          Eigen::Ref<Eigen::VectorXd> c, double alpha, double lo, double hi) {
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const double v = (t(i) + alpha * dt(i)) * (l(i) + alpha * dl(i));
+    double corr = 0.0;
+    if (v < lo) {
+      corr = lo - v;
+    } else if (v > hi) {
+      corr = std::max(hi - v, -hi);
+    }
+    c(i) -= corr;
+  }
+}
+
+void QpSolver::save_direction() {
+  bak_dd_ = dd_;
+  add_tl_ = dtl_;
+  add_tu_ = dtu_;
+  add_ll_ = dll_;
+  add_lu_ = dlu_;
+  if (m_ > 0) {
+    add_s_.head(m_) = ds_.head(m_);
+    add_ta_.head(m_) = dta_.head(m_);
+    add_la_.head(m_) = dla_.head(m_);
+    add_ls_.head(m_) = dls_.head(m_);
+  }
+}
+
+void QpSolver::restore_direction() {
+  dd_ = bak_dd_;
+  dtl_ = add_tl_;
+  dtu_ = add_tu_;
+  dll_ = add_ll_;
+  dlu_ = add_lu_;
+  if (m_ > 0) {
+    ds_.head(m_) = add_s_.head(m_);
+    dta_.head(m_) = add_ta_.head(m_);
+    dla_.head(m_) = add_la_.head(m_);
+    dls_.head(m_) = add_ls_.head(m_);
+  }
+}
+
+bool QpSolver::centred(double alpha, double gamma) const {
+  auto minmax = [alpha](const auto& t, const auto& l, const auto& dt, const auto& dl, double& lo, double& sum) {
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      const double v = (t(i) + alpha * dt(i)) * (l(i) + alpha * dl(i));
+      lo = std::min(lo, v);
+      sum += v;
+    }
+  };
+  double lo = std::numeric_limits<double>::infinity(), sum = 0.0;
+  minmax(tl_, ll_, dtl_, dll_, lo, sum);
+  minmax(tu_, lu_, dtu_, dlu_, lo, sum);
+  if (m_ > 0) {
+    minmax(ta_.head(m_), la_.head(m_), dta_.head(m_), dla_.head(m_), lo, sum);
+    minmax(s_.head(m_), ls_.head(m_), ds_.head(m_), dls_.head(m_), lo, sum);
+  }
+  return lo >= gamma * sum / (2.0 * n_ + 2.0 * m_);
+}
+
 double QpSolver::max_step() const {
   double a = 1.0;
   a = step_to_boundary(tl_, dtl_, a);
@@ -148,38 +209,107 @@ QpStatus QpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, con
   }
   const double pairs = 2.0 * n_ + 2.0 * m_;
 
-  // Starting point (Nocedal & Wright, Sec. 16.6): from d = 0 and unit slacks and multipliers, take one affine
-  // step and move slacks and multipliers to max(1, |value + step|).
-  d_.setZero();
-  tl_.setOnes();
-  tu_.setOnes();
-  ll_.setOnes();
-  lu_.setOnes();
-  if (m_ > 0) {
-    s_.head(m_).setOnes();
-    ta_.head(m_).setOnes();
-    la_.head(m_).setOnes();
-    ls_.head(m_).setOnes();
+  // Starting point. First a centred point: d inside the box, box slacks exact, and per row s, ta with all products
+  // equal to mu0 and no dual residual in la + ls = penalty.
+  for (int i = 0; i < n_; ++i) {
+    const double margin = 0.05 * (upper(i) - lower(i));
+    d_(i) = std::clamp(0.0, lower(i) + margin, upper(i) - margin);
   }
-  residuals(H, g, lower, upper, A, b, penalty);
-  if (!factor(H, A)) return QpStatus::kNumericalFailure;
-  cl_ = tl_.cwiseProduct(ll_);
-  cu_ = tu_.cwiseProduct(lu_);
-  if (m_ > 0) {
-    ca_.head(m_) = ta_.head(m_).cwiseProduct(la_.head(m_));
-    cs_.head(m_) = s_.head(m_).cwiseProduct(ls_.head(m_));
+  tl_ = d_ - lower;
+  tu_ = upper - d_;
+  double mu0 = settings.initial_mu;
+  if (!(mu0 > 0.0)) {
+    // Scale of the products t * lambda at the solution: gradient size times box half-width.
+    mu0 = std::max(1.0, g.lpNorm<Eigen::Infinity>() * 0.5 * (upper - lower).mean());
   }
-  direction(A);
-  auto lift = [](auto x, const auto& dx) { x = (x + dx).cwiseAbs().cwiseMax(1.0); };
-  lift(tl_.array(), dtl_.array());
-  lift(tu_.array(), dtu_.array());
-  lift(ll_.array(), dll_.array());
-  lift(lu_.array(), dlu_.array());
+  ll_ = mu0 * tl_.cwiseInverse();
+  lu_ = mu0 * tu_.cwiseInverse();
   if (m_ > 0) {
-    lift(s_.head(m_).array(), ds_.head(m_).array());
-    lift(ta_.head(m_).array(), dta_.head(m_).array());
-    lift(la_.head(m_).array(), dla_.head(m_).array());
-    lift(ls_.head(m_).array(), dls_.head(m_).array());
+    auto v = wrk_m_.head(m_);
+    v.noalias() = A * d_;
+    v -= b;
+    // Per row, s and ta = v + s with la = penalty s / (s + ta), ls = penalty ta / (s + ta): then la + ls = penalty
+    // (no dual residual) and la ta = ls s = mu0, which fixes s as the positive root of
+    // penalty s^2 + (penalty v - 2 mu0) s - mu0 v = 0.
+    for (int i = 0; i < m_; ++i) {
+      const double pv = penalty * v(i);
+      s_(i) = (2.0 * mu0 - pv + std::sqrt(pv * pv + 4.0 * mu0 * mu0)) / (2.0 * penalty);
+      ta_(i) = std::max(v(i) + s_(i), 1e-300);
+      la_(i) = penalty * s_(i) / (s_(i) + ta_(i));
+      ls_(i) = penalty * ta_(i) / (s_(i) + ta_(i));
+    }
+  }
+
+  {
+    // Mehrotra's starting point: take the affine-scaling step from the centred point above, then shift all slacks
+    // and all multipliers up uniformly so that they are positive and the products balanced.
+    residuals(H, g, lower, upper, A, b, penalty);
+    if (!factor(H, A)) return QpStatus::kNumericalFailure;
+    cl_ = tl_.cwiseProduct(ll_);
+    cu_ = tu_.cwiseProduct(lu_);
+    if (m_ > 0) {
+      ca_.head(m_) = ta_.head(m_).cwiseProduct(la_.head(m_));
+      cs_.head(m_) = s_.head(m_).cwiseProduct(ls_.head(m_));
+    }
+    direction(A);
+    d_ += dd_;
+    tl_ += dtl_;
+    tu_ += dtu_;
+    ll_ += dll_;
+    lu_ += dlu_;
+    if (m_ > 0) {
+      s_.head(m_) += ds_.head(m_);
+      ta_.head(m_) += dta_.head(m_);
+      la_.head(m_) += dla_.head(m_);
+      ls_.head(m_) += dls_.head(m_);
+    }
+    double pmin = std::min(tl_.minCoeff(), tu_.minCoeff());
+    double dmin = std::min(ll_.minCoeff(), lu_.minCoeff());
+    if (m_ > 0) {
+      pmin = std::min({pmin, s_.head(m_).minCoeff(), ta_.head(m_).minCoeff()});
+      dmin = std::min({dmin, la_.head(m_).minCoeff(), ls_.head(m_).minCoeff()});
+    }
+    const double dp = std::max(-1.5 * pmin, 0.0), dl = std::max(-1.5 * dmin, 0.0);
+    tl_.array() += dp;
+    tu_.array() += dp;
+    ll_.array() += dl;
+    lu_.array() += dl;
+    if (m_ > 0) {
+      s_.head(m_).array() += dp;
+      ta_.head(m_).array() += dp;
+      la_.head(m_).array() += dl;
+      ls_.head(m_).array() += dl;
+    }
+    double prod = tl_.dot(ll_) + tu_.dot(lu_);
+    double sum_p = tl_.sum() + tu_.sum(), sum_d = ll_.sum() + lu_.sum();
+    if (m_ > 0) {
+      prod += ta_.head(m_).dot(la_.head(m_)) + s_.head(m_).dot(ls_.head(m_));
+      sum_p += ta_.head(m_).sum() + s_.head(m_).sum();
+      sum_d += la_.head(m_).sum() + ls_.head(m_).sum();
+    }
+    const double ep = 0.5 * prod / sum_d + 1e-12, ed = 0.5 * prod / sum_p + 1e-12;
+    tl_.array() += ep;
+    tu_.array() += ep;
+    ll_.array() += ed;
+    lu_.array() += ed;
+    if (m_ > 0) {
+      s_.head(m_).array() += ep;
+      ta_.head(m_).array() += ep;
+      la_.head(m_).array() += ed;
+      ls_.head(m_).array() += ed;
+    }
+  }
+  // Neighbourhood of the central path kept by the step-length rule: at most the start's own spread.
+  double gamma = 1e-2;
+  {
+    double lo = std::min(tl_.cwiseProduct(ll_).minCoeff(), tu_.cwiseProduct(lu_).minCoeff());
+    double sum = tl_.dot(ll_) + tu_.dot(lu_);
+    if (m_ > 0) {
+      lo = std::min({lo, ta_.head(m_).cwiseProduct(la_.head(m_)).minCoeff(),
+                     s_.head(m_).cwiseProduct(ls_.head(m_)).minCoeff()});
+      sum += ta_.head(m_).dot(la_.head(m_)) + s_.head(m_).dot(ls_.head(m_));
+    }
+    gamma = std::min(gamma, 0.5 * lo / (sum / pairs));
   }
 
   const double tol = settings.tolerance;
@@ -271,7 +401,33 @@ QpStatus QpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, con
       cs_.head(m_).array() += add_s_.head(m_).array() * add_ls_.head(m_).array() - sigma_mu;
     }
     direction(A);
-    const double alpha = std::min(1.0, 0.995 * max_step());
+    double alpha = max_step();
+    // Gondzio's centrality correctors: when the step is short, aim at a longer step and push the complementarity
+    // products of the trial point back into [0.1, 10] sigma mu (same factorisation, one more solve each).
+    // Without them, a pair that is far below mu can stall Mehrotra's method in a two-cycle.
+    for (int k = 0; k < 2 && alpha < 0.9; ++k) {
+      const double target = std::min(1.0, alpha + 0.2);
+      save_direction();
+      const double lo = 0.1 * sigma_mu, hi = 10.0 * sigma_mu;
+      centrality(tl_, ll_, dtl_, dll_, cl_, target, lo, hi);
+      centrality(tu_, lu_, dtu_, dlu_, cu_, target, lo, hi);
+      if (m_ > 0) {
+        centrality(ta_.head(m_), la_.head(m_), dta_.head(m_), dla_.head(m_), ca_.head(m_), target, lo, hi);
+        centrality(s_.head(m_), ls_.head(m_), ds_.head(m_), dls_.head(m_), cs_.head(m_), target, lo, hi);
+      }
+      direction(A);
+      const double corrected = max_step();
+      if (corrected >= alpha + 0.02) {
+        alpha = corrected;
+      } else {
+        restore_direction();
+        break;
+      }
+    }
+    alpha = std::min(1.0, 0.995 * alpha);
+    // Stay in the wide neighbourhood of the central path, t_i l_i >= gamma mu: backtrack until the new point is
+    // there. Mehrotra's method without such a safeguard can cycle on some QPs (observed on SQP-generated ones).
+    for (int k = 0; k < 30 && !centred(alpha, gamma); ++k) alpha *= 0.8;
     if (!(alpha > 0.0) || !std::isfinite(dd_.squaredNorm())) {
       status = QpStatus::kNumericalFailure;
       break;

@@ -23,6 +23,7 @@ const char* to_string(QpStatus status);
 struct QpSettings {
   int max_iterations = 40;
   double tolerance = 1e-9;  // on scaled residuals and on the average complementarity
+  double initial_mu = 0.0;  // complementarity of the centred point the start is built from; 0 = from the data
   // Wall-clock deadline, checked every iteration; time_point::max() = none.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
@@ -58,6 +59,14 @@ class QpSolver {
   // Direction for complementarity targets: rc = t.*lambda - target (per pair). Uses the current factorisation.
   void direction(const Eigen::Ref<const Eigen::MatrixXd>& A);
   double max_step() const;
+  // Whether the point at step alpha along the direction has every t_i l_i >= gamma * (its average).
+  bool centred(double alpha, double gamma) const;
+  // Gondzio correction of the complementarity right-hand side c for the pairs (t, l) at trial step alpha.
+  static void centrality(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& l,
+                         const Eigen::Ref<const Eigen::VectorXd>& dt, const Eigen::Ref<const Eigen::VectorXd>& dl,
+                         Eigen::Ref<Eigen::VectorXd> c, double alpha, double lo, double hi);
+  void save_direction();     // into bak_dd_ and the add_* buffers (free after the corrector's right-hand side)
+  void restore_direction();
 
   int n_, m_max_, m_ = 0;
   int iterations_ = 0;
@@ -74,6 +83,7 @@ class QpSolver {
   Eigen::VectorXd ca_, cs_;  // m_max
   // Direction.
   Eigen::VectorXd dd_, dtl_, dtu_, dll_, dlu_;  // n
+  Eigen::VectorXd bak_dd_;                      // n
   Eigen::VectorXd ds_, dta_, dla_, dls_;        // m_max
   // Affine direction, kept for the corrector.
   Eigen::VectorXd add_tl_, add_tu_, add_ll_, add_lu_;  // n
