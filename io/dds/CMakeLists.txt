@@ -35,3 +35,9 @@ add_library(trellis_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp)
 target_link_libraries(trellis_dds PUBLIC trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
 set_target_properties(trellis_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Ping-pong latency between two processes on loopback (a benchmark, not a test): docs/dds.md.
+if(TRELLIS_BUILD_BENCH)
+  add_executable(trellis_dds_latency_bench bench/dds_latency_bench.cpp testing/alloc_counter.cpp)
+  target_link_libraries(trellis_dds_latency_bench PRIVATE trellis_dds trellis_warnings)
+endif()

@@ -34,6 +34,15 @@ PathAllocs measure(uint32_t domain_id, void (*make)(T&, int), int warmup, int ro
   EXPECT_TRUE(w.wait_for_readers(1, 10000ms));
   EXPECT_TRUE(r.wait_for_writers(1, 10000ms));
   Sample<T> out, got;
+  // Handshake: until the peer's reader has matched our writer too, a sample may be missed; resend until one echo
+  // comes back.
+  make(*out, 0);
+  bool ok = false;
+  for (int attempt = 0; attempt < 100 && !ok; ++attempt) {
+    w.write(out);
+    ok = eventually([&] { return r.take_latest(got); }, 100ms);
+  }
+  EXPECT_TRUE(ok) << "no echo from the peer";
   PathAllocs a;
   for (int k = 0; k < warmup + rounds; ++k) {
     make(*out, k);
@@ -131,13 +140,22 @@ TEST(DdsAlloc, TakeLatestOfSequencesAllocatesNothingOnceWarm) {
   EXPECT_TRUE(amortised_zero(obs.take_hit.allocations, obs.hits)) << obs.take_hit.allocations;
 }
 
-TEST(DdsAlloc, LargeFlatSampleIsReportedNotRequired) {
+TEST(DdsAlloc, OtherTypesAreReported) {
   // sensor_msgs/Imu is 320 bytes on the wire: above Cyclone's pool limit.
   const PathAllocs imu = measure<m::Imu>(
       153, [](m::Imu& u, int k) { fill(u, k); }, 200, 2000);
   report("Imu (320 B)", imu);
   EXPECT_EQ(imu.take_miss.allocations, 0u);
   EXPECT_TRUE(amortised_zero(imu.take_hit.allocations, imu.hits)) << imu.take_hit.allocations;
+  // What the controller writes every tick besides cmd_vel: telemetry (about 210 B) and the stick target (about 70 B).
+  const PathAllocs tel = measure<m::SharedControlTelemetry>(
+      154, [](m::SharedControlTelemetry& t, int k) { fill(t, k); }, 200, 2000);
+  report("SharedControlTelemetry", tel);
+  EXPECT_EQ(tel.take_miss.allocations, 0u);
+  const PathAllocs ff = measure<m::ForceFeedbackTarget>(
+      155, [](m::ForceFeedbackTarget& f, int k) { fill(f, k); }, 200, 2000);
+  report("ForceFeedbackTarget", ff);
+  EXPECT_EQ(ff.take_miss.allocations, 0u);
 }
 
 }  // namespace

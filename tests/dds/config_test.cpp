@@ -1,6 +1,10 @@
 // Configuration builders, QoS profiles, ROS 2 name mapping, and the errors the wrapper raises.
 #include "tests/dds/test_support.h"
 
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 
 namespace trellis::dds::test {
@@ -148,6 +152,83 @@ TEST(DdsErrors, TopicTypeMismatch) {
     EXPECT_TRUE(contains(e.what(), "rt/trellis_test/mismatch")) << e.what();
     EXPECT_TRUE(contains(e.what(), "sensor_msgs::msg::dds_::Joy_")) << e.what();
     EXPECT_TRUE(contains(e.what(), dds_strretcode(e.code()))) << e.what();
+  }
+}
+
+
+// ---- the ROS 2 package io/dds/ros2/trellis_msgs matches io/dds/idl/trellis_msgs.idl --------------------------
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// .msg type -> IDL type, as rosidl maps them.
+std::string msg_to_idl_type(std::string t) {
+  static const std::map<std::string, std::string> prim = {
+      {"float64", "double"}, {"float32", "float"}, {"bool", "boolean"}, {"uint8", "uint8"}, {"int8", "int8"},
+      {"uint16", "uint16"},  {"int16", "int16"},   {"uint32", "uint32"}, {"int32", "int32"}, {"uint64", "uint64"},
+      {"int64", "int64"},    {"std_msgs/Header", "std_msgs::msg::dds_::Header_"}};
+  std::smatch mm;
+  if (std::regex_match(t, mm, std::regex(R"((\w+)\[<=(\d+)\])")))
+    return "sequence<trellis_msgs::msg::dds_::" + mm[1].str() + "_, " + mm[2].str() + ">";
+  const auto it = prim.find(t);
+  return it == prim.end() ? "?" + t : it->second;
+}
+
+struct Def {
+  std::vector<std::string> fields;     // "type name"
+  std::vector<std::string> constants;  // "type NAME=value"
+};
+
+Def parse_msg(const std::string& text) {
+  Def d;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    std::smatch mm;
+    if (std::regex_match(line, mm, std::regex(R"(\s*(\S+)\s+([A-Z0-9_]+)\s*=\s*(\S+)\s*)")))
+      d.constants.push_back(msg_to_idl_type(mm[1]) + " " + mm[2].str() + "=" + mm[3].str());
+    else if (std::regex_match(line, mm, std::regex(R"(\s*(\S+)\s+(\w+)\s*)")))
+      d.fields.push_back(msg_to_idl_type(mm[1]) + " " + mm[2].str());
+  }
+  return d;
+}
+
+Def parse_idl(const std::string& idl, const std::string& name) {
+  Def d;
+  std::smatch mm;
+  const std::regex strip_comments(R"(//[^\n]*)");
+  const std::string text = std::regex_replace(idl, strip_comments, "");
+  if (std::regex_search(text, mm, std::regex("struct " + name + R"(_\s*\{([^}]*)\})"))) {
+    const std::string body = mm[1];
+    const std::regex field(R"(([\w:]+(?:<[^>]*>)?)\s+(\w+)\s*;)");
+    for (auto it = std::sregex_iterator(body.begin(), body.end(), field); it != std::sregex_iterator(); ++it)
+      d.fields.push_back((*it)[1].str() + " " + (*it)[2].str());
+  }
+  if (std::regex_search(text, mm, std::regex("module " + name + R"(_Constants\s*\{([^}]*)\})"))) {
+    const std::string body = mm[1];
+    const std::regex c(R"(const\s+(\w+)\s+(\w+)\s*=\s*([^;\s]+)\s*;)");
+    for (auto it = std::sregex_iterator(body.begin(), body.end(), c); it != std::sregex_iterator(); ++it)
+      d.constants.push_back((*it)[1].str() + " " + (*it)[2].str() + "=" + (*it)[3].str());
+  }
+  return d;
+}
+
+TEST(DdsRos2Package, MsgFilesMatchTheIdl) {
+  const std::string idl = read_file("io/dds/idl/trellis_msgs.idl");
+  ASSERT_FALSE(idl.empty()) << "run from the repository root";
+  for (const char* name : {"Obstacle", "ObstacleArray", "SharedControlTelemetry", "ForceFeedbackTarget"}) {
+    SCOPED_TRACE(name);
+    const std::string msg = read_file(std::string("io/dds/ros2/trellis_msgs/msg/") + name + ".msg");
+    ASSERT_FALSE(msg.empty());
+    const Def a = parse_msg(msg), b = parse_idl(idl, name);
+    EXPECT_FALSE(b.fields.empty());
+    EXPECT_EQ(a.fields, b.fields);
+    EXPECT_EQ(a.constants, b.constants);
   }
 }
 

@@ -127,7 +127,8 @@ TEST(DdsCrossProcess, FrozenReaderNeverStallsTheWriter) {
   Participant p(d.domain);
   auto peer = start_peer("echo", 198, d.tag);
   const std::string topic = test_topic<m::Joy>("/in");
-  Writer<m::Joy> keep_last(Topic<m::Joy>(p, topic), QosProfile::ros_default());
+  // Long max_blocking_time on the keep-last writer: if it ever blocked, that would show far above scheduling noise.
+  Writer<m::Joy> keep_last(Topic<m::Joy>(p, topic), QosProfile::ros_default().with_max_blocking_time(1s));
   Writer<m::Joy> keep_all(Topic<m::Joy>(p, topic), QosProfile::ros_default()
                                                         .with_history(History::KeepAll)
                                                         .with_max_blocking_time(std::chrono::milliseconds(20)));
@@ -146,7 +147,7 @@ TEST(DdsCrossProcess, FrozenReaderNeverStallsTheWriter) {
     EXPECT_TRUE(keep_last.write(big));
     worst = std::max(worst, std::chrono::steady_clock::now() - t0);
   }
-  EXPECT_LT(worst, 15ms) << "keep-last worst write " << std::chrono::duration<double, std::milli>(worst).count()
+  EXPECT_LT(worst, 300ms) << "keep-last worst write " << std::chrono::duration<double, std::milli>(worst).count()
                          << " ms";
 
   bool failed = false;
@@ -161,8 +162,9 @@ TEST(DdsCrossProcess, FrozenReaderNeverStallsTheWriter) {
   ASSERT_TRUE(failed) << "keep-all writer never hit its history limit";
   EXPECT_EQ(keep_all.stats().timeouts, 1u);
   EXPECT_EQ(keep_all.stats().last_error, DDS_RETCODE_TIMEOUT);
-  EXPECT_GE(failed_after, 15ms);
-  EXPECT_LT(failed_after, 500ms) << std::chrono::duration<double, std::milli>(failed_after).count() << " ms";
+  EXPECT_GE(failed_after, 19ms);  // it waited its max_blocking_time (20 ms)...
+  EXPECT_LT(failed_after, 500ms)  // ...and no more (plus scheduling noise)
+      << std::chrono::duration<double, std::milli>(failed_after).count() << " ms";
 
   peer->signal(SIGKILL);
   peer->stop();

@@ -243,6 +243,18 @@ TEST(DdsReader, BurstOfSequencesKeepsTheNewest) {
   EXPECT_NE(copy->axes._buffer, got->axes._buffer);
 }
 
+// Durations of a loop of calls: the median shows the cost, the worst case shows any waiting (on this shared
+// machine a single call can also be preempted for a few tens of milliseconds, hence the loose bound on the worst).
+struct CallTimes {
+  std::vector<std::chrono::nanoseconds> d;
+  std::chrono::nanoseconds median() {
+    std::sort(d.begin(), d.end());
+    return d[d.size() / 2];
+  }
+  std::chrono::nanoseconds worst() { return *std::max_element(d.begin(), d.end()); }
+};
+double us(std::chrono::nanoseconds t) { return std::chrono::duration<double, std::micro>(t).count(); }
+
 TEST(DdsReader, NothingAvailableReturnsFalseImmediately) {
   TestDomain d(185);
   Participant p(d.domain);
@@ -251,16 +263,17 @@ TEST(DdsReader, NothingAvailableReturnsFalseImmediately) {
   ASSERT_TRUE(r.wait_for_writers(1, 5000ms));
   m::Twist t{};
   t.linear.x = 42;
-  auto worst = std::chrono::nanoseconds::zero();
+  CallTimes times;
   for (int i = 0; i < 1000; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     EXPECT_FALSE(r.take_latest(t));
-    worst = std::max(worst, std::chrono::steady_clock::now() - t0);
+    times.d.push_back(std::chrono::steady_clock::now() - t0);
   }
   EXPECT_EQ(t.linear.x, 42.0);
   EXPECT_FALSE(r.last_received().has_value());
-  // A take on an empty reader costs microseconds; 20 ms would mean it waited for something.
-  EXPECT_LT(worst, 20ms) << "worst " << std::chrono::duration<double, std::micro>(worst).count() << " us";
+  // dds_take has no timeout at all: a call costs about a microsecond.
+  EXPECT_LT(times.median(), 100us) << "median " << us(times.median()) << " us";
+  EXPECT_LT(times.worst(), 250ms) << "worst " << us(times.worst()) << " us";
 }
 
 TEST(DdsReader, LifecycleSamplesAreSkipped) {
@@ -311,22 +324,21 @@ TEST(DdsReader, ReceptionTimeIsMonotonicAndRecent) {
 TEST(DdsWriter, ReliableWriterWithoutReaderNeverBlocks) {
   TestDomain d(188);
   Participant p(d.domain);
-  Writer<m::Twist> w(p, "trellis_test/nobody", QosProfile::ros_default());
+  // A long max_blocking_time, so that blocking, if it happened, could not hide in scheduling noise.
+  Writer<m::Twist> w(p, "trellis_test/nobody", QosProfile::ros_default().with_max_blocking_time(2s));
   EXPECT_EQ(w.matched_readers(), 0u);
   m::Twist t{};
-  auto worst = std::chrono::nanoseconds::zero();
-  const auto start = std::chrono::steady_clock::now();
+  CallTimes times;
   for (int i = 0; i < 10000; ++i) {
     t.linear.x = i;
     const auto t0 = std::chrono::steady_clock::now();
     ASSERT_TRUE(w.write(t));
-    worst = std::max(worst, std::chrono::steady_clock::now() - t0);
+    times.d.push_back(std::chrono::steady_clock::now() - t0);
   }
-  const auto total = std::chrono::steady_clock::now() - start;
   EXPECT_EQ(w.stats().written, 10000u);
   EXPECT_EQ(w.stats().failed, 0u);
-  EXPECT_LT(worst, 20ms) << "worst write " << std::chrono::duration<double, std::micro>(worst).count() << " us";
-  EXPECT_LT(total, 2000ms);
+  EXPECT_LT(times.median(), 1ms) << "median " << us(times.median()) << " us";
+  EXPECT_LT(times.worst(), 500ms) << "worst " << us(times.worst()) << " us";
 }
 
 TEST(DdsWriter, SequenceLongerThanItsBoundIsRefused) {
