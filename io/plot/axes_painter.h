@@ -1,0 +1,20 @@
+#pragma once
+// The axes of a panel: grid lines (under the data), then the frame, outward ticks, tick labels, axis labels and
+// panel title (over it); and the figure title. Lines here are crisp single pixels, not antialiased.
+
+#include "io/plot/figure.h"
+#include "io/plot/layout.h"
+#include "io/plot/text.h"
+
+namespace trellis::plot {
+
+inline constexpr Color kTextColor{34, 34, 34};
+
+void draw_grid(Image& image, const PanelLayout& layout);
+
+void draw_axes(Image& image, TextRenderer& text, const FigureLayout& figure, const PanelLayout& layout,
+               const Panel& panel);
+
+void draw_figure_title(Image& image, TextRenderer& text, const FigureLayout& figure, const std::string& title);
+
+}  // namespace trellis::plot
