@@ -10,3 +10,10 @@ target_link_libraries(nmpc_ipopt_reference PUBLIC trellis_nmpc PkgConfig::IPOPT 
 trellis_test(nmpc_model_tests SOURCES model_test.cpp LIBS trellis_nmpc LABELS nmpc)
 trellis_test(nmpc_qp_tests SOURCES qp_test.cpp LIBS nmpc_ipopt_reference LABELS nmpc)
 trellis_test(nmpc_nlp_tests SOURCES nlp_test.cpp LIBS nmpc_ipopt_reference LABELS nmpc)
+trellis_test(nmpc_closed_loop_tests SOURCES closed_loop_test.cpp LIBS trellis_nmpc LABELS nmpc)
+trellis_test(nmpc_fallback_tests SOURCES fallback_test.cpp LIBS trellis_nmpc LABELS nmpc)
+trellis_test(nmpc_alloc_tests SOURCES alloc_test.cpp LIBS trellis_nmpc LABELS nmpc)
+
+# Benchmark (not a test): closed-loop orchard simulation, solve-time distribution. Results in docs/nmpc.md.
+add_executable(nmpc_bench bench.cpp)
+target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)

@@ -58,6 +58,22 @@ Solver::Solver(const Params& params)
   states_.setZero(3, N_ + 1);
 }
 
+bool Solver::set_time_budget(double seconds) {
+  Params q = p_;
+  q.time_budget = seconds;
+  if (!q.validate().empty()) return false;
+  p_.time_budget = seconds;
+  return true;
+}
+
+bool Solver::set_max_sqp_iterations(int iterations) {
+  Params q = p_;
+  q.max_sqp_iterations = iterations;
+  if (!q.validate().empty()) return false;
+  p_.max_sqp_iterations = iterations;
+  return true;
+}
+
 void Solver::reset() {
   has_prev_ = false;
   plan_age_ = 0.0;

@@ -79,6 +79,10 @@ class Solver {
   // Forgets the previous solution: the next solve starts from the reference inputs (clipped to the bounds).
   void reset();
   void reset_counters() { counters_ = Counters{}; }
+  // Run-time caps (e.g. a budget derived from the caller's tick period). Return false, changing nothing, if the
+  // value is outside the range Params::validate() accepts.
+  bool set_time_budget(double seconds);
+  bool set_max_sqp_iterations(int iterations);
 
   const Params& params() const { return p_; }
   const Counters& counters() const { return counters_; }

@@ -1,0 +1,144 @@
+// nmpc_bench: closed-loop simulation of the orchard case (serpentine of straight aisles with 180-degree headland
+// turns, reference at 0.7 m/s), with and without obstacles (static and moving), reporting the solve-time
+// distribution, SQP/QP iterations, statuses, fallbacks and tracking. A benchmark, not a test: timing decides
+// nothing here. Usage: nmpc_bench [--rti] [--repeat K]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "blocks/control/nmpc/solver.h"
+#include "tests/nmpc/sim.h"
+
+using namespace trellis::nmpc;
+
+namespace {
+
+struct Tick {
+  double solve_us;
+  int sqp, qp, rows;
+  Status status;
+  Fallback fallback;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (static_cast<double>(v.size()) - 1.0);
+  const auto i = static_cast<std::size_t>(pos);
+  const double w = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? (1 - w) * v[i] + w * v[i + 1] : v[i];
+}
+
+void print_times(const char* label, const std::vector<double>& t) {
+  if (t.empty()) {
+    std::printf("  %-26s (none)\n", label);
+    return;
+  }
+  double mean = 0.0;
+  for (double x : t) mean += x;
+  mean /= static_cast<double>(t.size());
+  std::printf("  %-26s n %5zu  median %7.1f  mean %7.1f  p90 %7.1f  p99 %7.1f  max %7.1f us\n", label, t.size(),
+              percentile(t, 0.5), mean, percentile(t, 0.9), percentile(t, 0.99),
+              *std::max_element(t.begin(), t.end()));
+}
+
+bool g_trace = false;
+
+void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& obstacles) {
+  const sim::Serpentine path(4, 25.0, 2.7, 0.7);
+  Solver solver(p);
+  Problem pb;
+  Eigen::Vector3d x(0.0, 0.0, 0.0);
+  Eigen::Vector2d u(0.0, 0.0);
+  std::vector<Tick> ticks;
+  double err2 = 0.0, err_max = 0.0, min_clear = 1e9, peak_u = 0.0, peak_r = 0.0, err_straight_max = 0.0;
+  const int steps = static_cast<int>((path.duration() + 2.0) / p.sample_time);
+  for (int tick = 0; tick < steps; ++tick) {
+    const double t = tick * p.sample_time;
+    sim::fill_problem(p, path, t, x, u, obstacles, pb);
+    const Result r = solver.solve(pb);
+    ticks.push_back({r.solve_time * 1e6, r.sqp_iterations, r.qp_iterations, r.num_constraints, r.status, r.fallback});
+    u = r.u0;
+    peak_u = std::max(peak_u, std::abs(u(0)));
+    peak_r = std::max(peak_r, std::abs(u(1)));
+    x = sim::plant_step(x, u, p.sample_time);
+    const double tn = t + p.sample_time;
+    const sim::RefPoint ref = path.at(tn);
+    const double e = (x.head<2>() - ref.x.head<2>()).norm();
+    if (g_trace) {
+      std::printf("t %6.1f x %7.3f %7.3f %6.3f ref %7.3f %7.3f u %6.3f %6.3f e %6.3f %s %s sqp %d qp %d rows %d %.0fus\n",
+                  tn, x(0), x(1), x(2), ref.x(0), ref.x(1), u(0), u(1), e, to_string(r.status),
+                  to_string(r.fallback), r.sqp_iterations, r.qp_iterations, r.num_constraints, r.solve_time * 1e6);
+    }
+    err2 += e * e;
+    err_max = std::max(err_max, e);
+    if (std::abs(ref.u(1)) < 1e-9 && tn > 10.0) err_straight_max = std::max(err_straight_max, e);
+    if (!obstacles.empty()) min_clear = std::min(min_clear, sim::clearance(x, obstacles, tn));
+  }
+  std::vector<double> all, active, idle;
+  std::map<std::string, int> statuses;
+  int fallbacks = 0, sqp_max = 0, qp_max = 0;
+  double sqp_sum = 0, qp_sum = 0;
+  for (const Tick& k : ticks) {
+    all.push_back(k.solve_us);
+    (k.rows > 0 ? active : idle).push_back(k.solve_us);
+    statuses[to_string(k.status)]++;
+    fallbacks += k.fallback != Fallback::kNone;
+    sqp_max = std::max(sqp_max, k.sqp);
+    qp_max = std::max(qp_max, k.qp);
+    sqp_sum += k.sqp;
+    qp_sum += k.qp;
+  }
+  std::printf("%s  [mode %s, %zu ticks at %.0f Hz]\n", name, to_string(p.mode), ticks.size(), 1.0 / p.sample_time);
+  print_times("solve time, all ticks", all);
+  if (!obstacles.empty()) {
+    print_times("  obstacle rows > 0", active);
+    print_times("  no obstacle rows", idle);
+  }
+  std::printf("  SQP iterations mean %.2f max %d;  QP (IPM) iterations per call mean %.1f max %d\n",
+              sqp_sum / static_cast<double>(ticks.size()), sqp_max, qp_sum / static_cast<double>(ticks.size()), qp_max);
+  std::printf("  statuses:");
+  for (const auto& [s, n] : statuses) std::printf(" %s %d", s.c_str(), n);
+  std::printf(";  fallbacks %d (counters: shifted %lld, stop %lld)\n", fallbacks, solver.counters().fallbacks_shifted,
+              solver.counters().fallbacks_stop);
+  std::printf("  tracking: RMS %.3f m, max %.3f m (max on straights after 10 s: %.3f m); peak |u| %.3f m/s, "
+              "|r| %.3f rad/s", std::sqrt(err2 / static_cast<double>(ticks.size())), err_max, err_straight_max,
+              peak_u, peak_r);
+  if (!obstacles.empty()) std::printf("; min clearance %.3f m (r_safe %.2f)", min_clear, p.r_safe);
+  std::printf("\n\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Params p;
+  int repeat = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--rti") == 0) p.mode = Mode::kRti;
+    if (std::strcmp(argv[i], "--trace") == 0) g_trace = true;
+    if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) repeat = std::atoi(argv[++i]);
+  }
+  // Orchard: 4 aisles of 25 m, 2.7 m apart (five tree rows), reference 0.7 m/s. Obstacles after the paper's
+  // Exp 2A / Exp 7, placed on this serpentine: static cones on the first two aisles and at the first headland
+  // turn, one obstacle moving along +X at 0.35 m/s in aisle 3 (overtaken), one at 1.0 m/s towards the robot in
+  // aisle 4.
+  const std::vector<sim::Obstacle> obstacles = {
+      {{10.0, 0.05}, {0.0, 0.0}},
+      {{26.1, 1.35}, {0.0, 0.0}},
+      {{15.0, 2.75}, {0.0, 0.0}},
+      {{-24.2, 5.45}, {0.35, 0.0}},
+      {{-131.6, 8.05}, {1.0, 0.0}},
+  };
+  std::printf("nmpc_bench: N %d, T_s %.2f s, N_sub %d, max %d SQP iterations, step tolerance %.0e, budget %.1f ms\n\n",
+              p.horizon, p.sample_time, p.substeps, p.max_sqp_iterations, p.step_tolerance, p.time_budget * 1e3);
+  for (int r = 0; r < repeat; ++r) {
+    run("orchard, no obstacles", p, {});
+    run("orchard, 3 static + 2 moving obstacles", p, obstacles);
+  }
+  return 0;
+}
