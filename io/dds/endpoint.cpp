@@ -29,7 +29,7 @@ namespace {
 std::shared_ptr<const Entity> create_endpoint(bool reader, const std::shared_ptr<const Entity>& topic,
                                               dds_entity_t participant, const QosProfile& profile,
                                               const std::string& topic_name) {
-  const QosPtr qos = make_qos(profile);
+  const QosPtr qos = make_qos(profile, reader ? Endpoint::Reader : Endpoint::Writer);
   const dds_entity_t e = reader ? dds_create_reader(participant, topic->handle(), qos.get(), nullptr)
                                 : dds_create_writer(participant, topic->handle(), qos.get(), nullptr);
   if (e < 0) throw Error(std::string(reader ? "create reader on '" : "create writer on '") + topic_name + "'", e);

@@ -215,18 +215,12 @@ class Writer {
   // Publishes one sample. Returns false, and counts the failure, instead of blocking longer than the profile's
   // max_blocking_time (reliable writer with a full history) or on any other error (e.g. a sequence longer than
   // its bound). With no matched reader it returns immediately.
-  bool write(const T& sample) noexcept {
-    const dds_return_t rc = dds_write(handle(), &sample);
-    if (rc == DDS_RETCODE_OK) {
-      ++stats_.written;
-      return true;
-    }
-    ++stats_.failed;
-    if (rc == DDS_RETCODE_TIMEOUT) ++stats_.timeouts;
-    stats_.last_error = rc;
-    return false;
-  }
+  bool write(const T& sample) noexcept { return account(dds_write(handle(), &sample)); }
   bool write(const Sample<T>& sample) noexcept { return write(sample.get()); }
+  // The same with an explicit DDS source timestamp (ns since the epoch) instead of the wall clock at the call.
+  bool write(const T& sample, int64_t source_timestamp) noexcept {
+    return account(dds_write_ts(handle(), &sample, static_cast<dds_time_t>(source_timestamp)));
+  }
 
   const WriterStats& stats() const noexcept { return stats_; }
   uint32_t matched_readers() const { return detail::matched_readers(handle()); }
@@ -238,6 +232,17 @@ class Writer {
   const std::string& topic_name() const noexcept { return topic_name_; }
 
  private:
+  bool account(dds_return_t rc) noexcept {
+    if (rc == DDS_RETCODE_OK) {
+      ++stats_.written;
+      return true;
+    }
+    ++stats_.failed;
+    if (rc == DDS_RETCODE_TIMEOUT) ++stats_.timeouts;
+    stats_.last_error = rc;
+    return false;
+  }
+
   std::string topic_name_;
   std::shared_ptr<const detail::Entity> entity_;
   WriterStats stats_;

@@ -30,7 +30,7 @@ QosProfile QosProfile::from_name(std::string_view name) {
                               "' (expected default, ros_default, reliable, sensor_data or best_effort)");
 }
 
-QosPtr make_qos(const QosProfile& p) {
+QosPtr make_qos(const QosProfile& p, Endpoint endpoint) {
   if (p.history == History::KeepLast && p.depth < 1)
     throw std::invalid_argument("QoS: keep-last depth must be at least 1, got " + std::to_string(p.depth));
   if (p.max_blocking_time.count() < 0) throw std::invalid_argument("QoS: max_blocking_time must not be negative");
@@ -46,8 +46,8 @@ QosPtr make_qos(const QosProfile& p) {
   else
     dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   // Plain CDR (XCDR1) as ROS 2 uses; Cyclone would pick it for these final types anyway, this makes it explicit.
-  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
-  dds_qset_data_representation(q.get(), 1, &xcdr1);
+  const dds_data_representation_id_t reps[2] = {DDS_DATA_REPRESENTATION_XCDR1, DDS_DATA_REPRESENTATION_XCDR2};
+  dds_qset_data_representation(q.get(), endpoint == Endpoint::Writer ? 1 : 2, reps);
   return q;
 }
 

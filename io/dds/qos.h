@@ -49,8 +49,11 @@ struct QosDeleter {
 };
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
+enum class Endpoint { Writer, Reader };
+
 // The Cyclone QoS for a profile: reliability (with max_blocking_time), durability, history, and the data
-// representation XCDR1 (plain CDR, what ROS 2 uses). Throws std::invalid_argument for depth < 1 with KeepLast.
-QosPtr make_qos(const QosProfile& profile);
+// representation: writers offer XCDR1 only (plain CDR, what ROS 2 sends and expects); readers accept XCDR1 and,
+// leniently, XCDR2. Throws std::invalid_argument for depth < 1 with KeepLast.
+QosPtr make_qos(const QosProfile& profile, Endpoint endpoint = Endpoint::Writer);
 
 }  // namespace trellis::dds

@@ -147,7 +147,7 @@ TEST(DdsAlloc, OtherTypesAreReported) {
   report("Imu (320 B)", imu);
   EXPECT_EQ(imu.take_miss.allocations, 0u);
   EXPECT_TRUE(amortised_zero(imu.take_hit.allocations, imu.hits)) << imu.take_hit.allocations;
-  // What the controller writes every tick besides cmd_vel: telemetry (about 210 B) and the stick target (about 70 B).
+  // What the controller writes every tick besides cmd_vel: telemetry (about 210 B) and the stick target (about 60 B).
   const PathAllocs tel = measure<m::SharedControlTelemetry>(
       154, [](m::SharedControlTelemetry& t, int k) { fill(t, k); }, 200, 2000);
   report("SharedControlTelemetry", tel);

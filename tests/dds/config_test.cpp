@@ -86,7 +86,13 @@ TEST(DdsQos, CycloneQosCarriesTheProfile) {
   dds_data_representation_id_t* reps = nullptr;
   ASSERT_TRUE(dds_qget_data_representation(q.get(), &n, &reps));
   ASSERT_EQ(n, 1u);
+  EXPECT_EQ(reps[0], DDS_DATA_REPRESENTATION_XCDR1);  // writers offer plain CDR only
+  dds_free(reps);
+  const QosPtr r = make_qos(QosProfile::ros_default(), Endpoint::Reader);
+  ASSERT_TRUE(dds_qget_data_representation(r.get(), &n, &reps));
+  ASSERT_EQ(n, 2u);  // readers accept XCDR1, and XCDR2 as well
   EXPECT_EQ(reps[0], DDS_DATA_REPRESENTATION_XCDR1);
+  EXPECT_EQ(reps[1], DDS_DATA_REPRESENTATION_XCDR2);
   dds_free(reps);
 }
 

@@ -59,7 +59,7 @@ int run_ros2like(const Participant& p, std::chrono::steady_clock::time_point dea
   static const dds_topic_descriptor_t pose_desc =
       renamed(trellis_test_ros2like_PoseStamped__desc, "geometry_msgs::msg::dds_::PoseStamped_");
   static const dds_topic_descriptor_t joy_desc = renamed(trellis_test_ros2like_Joy__desc, "sensor_msgs::msg::dds_::Joy_");
-  const QosPtr qos = make_qos(QosProfile::ros_default());
+  const QosPtr qos = make_qos(QosProfile::ros_default());  // writer QoS (XCDR1), used for the reader as well
   const dds_entity_t pose_topic = check(
       dds_create_topic(p.handle(), &pose_desc, "rt/trellis_test/ros2like/pose", nullptr, nullptr), "pose topic");
   const dds_entity_t joy_in = check(

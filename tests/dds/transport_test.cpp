@@ -317,6 +317,10 @@ TEST(DdsReader, ReceptionTimeIsMonotonicAndRecent) {
   EXPECT_LE(info.received, after);
   ASSERT_TRUE(r.last_received().has_value());
   EXPECT_EQ(*r.last_received(), info.received);
+  // An explicit source timestamp travels with the sample.
+  ASSERT_TRUE(w.write(m::Twist{}, 1700000000123456789));
+  ASSERT_TRUE(eventually([&] { return r.take_latest(got, info); }));
+  EXPECT_EQ(info.source_timestamp, 1700000000123456789);
 }
 
 // ---- writer semantics ------------------------------------------------------------------------------------------
