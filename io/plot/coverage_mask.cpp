@@ -72,7 +72,9 @@ void CoverageMask::add_capsule(double ax, double ay, double bx, double by, doubl
     for (int column = column_begin; column < column_end; ++column) {
       const double px = left_ + column + 0.5;
       const double along = std::clamp((px - ax) * ux + (py - ay) * uy, 0.0, length);
-      const double distance = std::hypot(px - (ax + along * ux), py - (ay + along * uy));
+      const double ex = px - (ax + along * ux);
+      const double ey = py - (ay + along * uy);
+      const double distance = std::sqrt(ex * ex + ey * ey);  // clipped pixel coordinates: no overflow to fear
       cover(column, row, ramp(reach - distance, cap));
     }
   }

@@ -77,8 +77,9 @@ struct Figure {
   std::string font_path = kDefaultFontPath;
 };
 
-// Where a panel ended up: its plot area in image pixels ([x, x + width) by [y, y + height), y down) and its
-// final axis limits, after auto-ranging and equal-aspect widening. Pixel i spans [i, i + 1); its centre is i + 0.5.
+// Where a panel ended up: its plot area in image pixels ([x, x + width) by [y, y + height), y down; the frame
+// lies on the pixels just outside it) and its final axis limits, after auto-ranging and equal-aspect widening.
+// The limits map onto the area's edges; pixel i spans [i, i + 1) and its centre is i + 0.5.
 struct PanelGeometry {
   int x = 0, y = 0, width = 0, height = 0;
   Limits xlim{0, 1}, ylim{0, 1};

@@ -22,28 +22,31 @@ TextSizes text_sizes(double base) {
   return {scaled(12.0 / 13), scaled(1.0), scaled(12.0 / 13), scaled(14.0 / 13), scaled(17.0 / 13)};
 }
 
-// Candidate tick sets from the densest allowed down to three ticks: the first with at least two ticks inside
-// the limits whose labels keep `clearance` apart (label extent measured by `extent`) is taken.
+// The densest nice ticks with at least two and at most `most` (and about one per spacing_px) inside the limits,
+// whose labels keep `clearance` apart (label extent measured by `extent`). nice_ticks() bounds the ticks that
+// cover the limits, up to two more than those inside, hence the search from upper + 2 down.
 template <typename Extent>
 AxisTicks choose_ticks(const Limits& limits, int length_px, int spacing_px, int most, Extent extent,
                        int clearance) {
   const double span = limits.second - limits.first;
-  const int upper = std::clamp(length_px / spacing_px, 3, most);
-  AxisTicks fallback;
-  for (int max_ticks = upper; max_ticks >= 3; --max_ticks) {
+  const std::size_t upper = static_cast<std::size_t>(std::clamp(length_px / spacing_px, 3, most));
+  for (std::size_t covering = upper + 2; covering >= 3; --covering) {
     AxisTicks candidate;
-    candidate.ticks = ticks_within(nice_ticks(limits.first, limits.second, max_ticks), limits.first, limits.second);
+    candidate.ticks = ticks_within(nice_ticks(limits.first, limits.second, static_cast<int>(covering)),
+                                   limits.first, limits.second);
+    const std::size_t inside = candidate.ticks.values.size();
+    if (inside > upper) continue;
     candidate.labels = tick_labels(candidate.ticks);
     int widest = 0;
     for (const std::string& label : candidate.labels) widest = std::max(widest, extent(label));
-    const double spacing = candidate.ticks.step / span * length_px;
-    const bool fits = widest + clearance <= spacing;
-    if (candidate.ticks.values.size() >= 2 && fits) return candidate;
-    if (fallback.ticks.values.size() < 2 && candidate.ticks.values.size() >= fallback.ticks.values.size()) {
-      fallback = std::move(candidate);
-    }
+    const bool fits = widest + clearance <= candidate.ticks.step / span * length_px;
+    if (inside >= 2 && fits) return candidate;
   }
-  return fallback;
+  // Nothing fits (labels too long for the axis): the sparsest ticks, overlapping or not.
+  AxisTicks sparsest;
+  sparsest.ticks = ticks_within(nice_ticks(limits.first, limits.second, 3), limits.first, limits.second);
+  sparsest.labels = tick_labels(sparsest.ticks);
+  return sparsest;
 }
 
 struct Margins {

@@ -13,7 +13,7 @@ namespace trellis::plot {
 
 // Pixel sizes of the text roles, all derived from Figure::font_size_px.
 struct TextSizes {
-  int tick = 12, label = 13, legend = 12, title = 14, figure_title = 17;
+  int tick = 0, label = 0, legend = 0, title = 0, figure_title = 0;
 };
 
 struct AxisTicks {

@@ -69,6 +69,21 @@ TEST(plotRender, HorizontalRedLineAtZeroLightsItsRowInsideTheAxes) {
   for (int x = 0; x < g.x - 1; ++x) EXPECT_FALSE(is_colour(out.image, x, row, kRed)) << "red left of the axes";
 }
 
+TEST(plotRender, LargerYIsHigherAndLargerXIsFurtherRight) {
+  // Expected positions from the plot area alone, not from PanelGeometry's mapping, so a flipped axis shows.
+  Figure figure;
+  figure.width_px = 500;
+  Panel panel = line_panel({0, 1}, {0.8, 0.8}, kRed, {0, 1}, {0, 1});
+  panel.series.push_back({.x = {0.2, 0.2}, .y = {0, 1}, .color = kBlue, .width_px = 2.0});
+  figure.panels.push_back(panel);
+  const Written out = write_and_read(figure, "orientation");
+  const PanelGeometry& g = out.panels.at(0);
+  const int red_row = static_cast<int>(g.y + 0.2 * g.height);
+  const int blue_column = static_cast<int>(g.x + 0.2 * g.width);
+  EXPECT_TRUE(is_colour(out.image, g.x + g.width / 2, red_row, kRed, 10));
+  EXPECT_TRUE(is_colour(out.image, blue_column, g.y + g.height / 2, kBlue, 10));
+}
+
 TEST(plotRender, EqualAspectGivesEqualPixelsPerUnit) {
   Figure figure;
   figure.width_px = 900;
