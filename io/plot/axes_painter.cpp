@@ -25,7 +25,8 @@ void draw_grid(Image& image, const PanelLayout& layout) {
   const PanelGeometry& g = layout.geometry;
   for (double tick : layout.x_ticks.ticks.values) {
     const int column = crisp_index(g.x_to_pixel(tick), g.x, g.width);
-    if (column >= g.x && column < g.x + g.width) fill_rect(image, column, g.y, column + 1, g.y + g.height, kGridColor);
+    if (column >= g.x && column < g.x + g.width)
+      fill_rect(image, column, g.y, column + 1, g.y + g.height, kGridColor);
   }
   for (double tick : layout.y_ticks.ticks.values) {
     const int row = crisp_index(g.y_to_pixel(tick), g.y, g.height);

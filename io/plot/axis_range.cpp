@@ -25,7 +25,8 @@ std::string describe(const Limits& limits) {
 // Limits within +-1e300 keep every later step finite: margins, equal-aspect widening (at most the ratio of
 // the image's sides) and the line-width allowance of the clip window.
 void check_explicit(const Limits& limits, const std::string& axis, const std::string& context) {
-  const bool in_range = std::abs(limits.first) <= kLargestAutoValue && std::abs(limits.second) <= kLargestAutoValue;
+  const bool in_range =
+      std::abs(limits.first) <= kLargestAutoValue && std::abs(limits.second) <= kLargestAutoValue;
   if (!in_range || degenerate(limits.first, limits.second)) {
     throw std::invalid_argument(context + ": " + axis + " " + describe(limits) +
                                 " must lie within +-1e300, with low < high and a span that is not negligible");

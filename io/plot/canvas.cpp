@@ -5,9 +5,7 @@
 namespace trellis::plot {
 namespace {
 
-std::uint8_t to_byte(float value) {
-  return static_cast<std::uint8_t>(std::clamp(value, 0.0f, 255.0f) + 0.5f);
-}
+std::uint8_t to_byte(float value) { return static_cast<std::uint8_t>(std::clamp(value, 0.0f, 255.0f) + 0.5f); }
 
 }  // namespace
 
@@ -30,8 +28,8 @@ void blend_pixel(Image& image, int x, int y, Color color, float alpha) {
   const float weight_under = destination * (1 - source);
   const std::uint8_t channels[3] = {color.r, color.g, color.b};
   for (int c = 0; c < 3; ++c) {
-    const float mixed = (static_cast<float>(channels[c]) * source + static_cast<float>(pixel[c]) * weight_under) /
-                        out_alpha;
+    const float mixed =
+        (static_cast<float>(channels[c]) * source + static_cast<float>(pixel[c]) * weight_under) / out_alpha;
     pixel[c] = to_byte(mixed);
   }
   pixel[3] = to_byte(out_alpha * 255.0f);

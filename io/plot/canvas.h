@@ -1,6 +1,7 @@
 #pragma once
 // Pixel-exact drawing on an Image: alpha blending, crisp rectangles (frames, ticks, grid lines, legend boxes) and
-// greyscale coverage bitmaps (rendered text), upright or turned a quarter counter-clockwise. All clip to the image.
+// greyscale coverage bitmaps (rendered text), upright or turned a quarter counter-clockwise. All clip to the
+// image.
 
 #include <cstdint>
 #include <vector>

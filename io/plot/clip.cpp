@@ -17,7 +17,8 @@ unsigned outside_sides(Point p, const Window& w) {
 // Differences of halves are used only when the plain difference overflows.
 double fraction_to(double from, double to, double target) {
   const double span = to - from;
-  const double fraction = std::isfinite(span) ? (target - from) / span : (target / 2 - from / 2) / (to / 2 - from / 2);
+  const double fraction =
+      std::isfinite(span) ? (target - from) / span : (target / 2 - from / 2) / (to / 2 - from / 2);
   return std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 1.0;
 }
 

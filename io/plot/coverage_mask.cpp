@@ -64,10 +64,10 @@ void CoverageMask::add_capsule(double ax, double ay, double bx, double by, doubl
     if (std::abs(uy) > 1e-6) {
       const double centre = ax + (py - ay) * ux / uy;
       const double spread = reach / std::abs(uy);
-      column_begin = std::max(range.x0, static_cast<int>(std::clamp(std::floor(centre - spread - left_),
-                                                                    -1.0, static_cast<double>(width_))));
-      column_end = std::min(range.x1, static_cast<int>(std::clamp(std::ceil(centre + spread - left_) + 1,
-                                                                  -1.0, static_cast<double>(width_))));
+      column_begin = std::max(range.x0, static_cast<int>(std::clamp(std::floor(centre - spread - left_), -1.0,
+                                                                    static_cast<double>(width_))));
+      column_end = std::min(range.x1, static_cast<int>(std::clamp(std::ceil(centre + spread - left_) + 1, -1.0,
+                                                                  static_cast<double>(width_))));
     }
     for (int column = column_begin; column < column_end; ++column) {
       const double px = left_ + column + 0.5;

@@ -20,7 +20,7 @@ class CoverageMask {
   // A line of the given width from a to b with round caps (zero length: a dot). Lines thinner than a pixel are
   // drawn one pixel wide and proportionally fainter.
   void add_capsule(double ax, double ay, double bx, double by, double width);
-  void add_ellipse(double cx, double cy, double rx, double ry);                       // filled
+  void add_ellipse(double cx, double cy, double rx, double ry);                        // filled
   void add_ellipse_outline(double cx, double cy, double rx, double ry, double width);  // stroke centred on edge
   void add_rect(double x0, double y0, double x1, double y1);  // fractional edges give partial coverage
 

@@ -12,7 +12,9 @@ namespace {
 
 constexpr double kMarkerSpacingPx = 0.5;  // markers closer than this to the previous one would not show
 
-Point to_pixel(const PanelGeometry& geometry, Point p) { return {geometry.x_to_pixel(p.x), geometry.y_to_pixel(p.y)}; }
+Point to_pixel(const PanelGeometry& geometry, Point p) {
+  return {geometry.x_to_pixel(p.x), geometry.y_to_pixel(p.y)};
+}
 
 double x_units_per_pixel(const PanelGeometry& g) { return (g.xlim.second - g.xlim.first) / g.width; }
 double y_units_per_pixel(const PanelGeometry& g) { return (g.ylim.second - g.ylim.first) / g.height; }

@@ -62,7 +62,7 @@ struct Panel {
   std::vector<Segment> segments{};
   std::vector<Band> bands{};
   bool equal_aspect = false;  // one data unit is as many pixels on x as on y; widens one range to achieve it
-  std::optional<Limits> xlim{}, ylim{};  // none: the data range plus the margin below
+  std::optional<Limits> xlim{}, ylim{};   // none: the data range plus the margin below
   double xmargin = 0.05, ymargin = 0.05;  // auto-range padding on each side, as a fraction of the data span
   bool legend = true;  // entries are the labelled items; the box goes to the corner that hides the least data
   std::optional<int> height_px{};  // overrides Figure::panel_height_px (XY panels often want more)
@@ -73,7 +73,7 @@ struct Figure {
   int panel_height_px = 300;
   std::string title{};
   std::vector<Panel> panels{};  // stacked top to bottom, their plot areas aligned on the left
-  double font_size_px = 13;   // axis labels; tick labels, titles and legend scale from it
+  double font_size_px = 13;     // axis labels; tick labels, titles and legend scale from it
   std::string font_path = kDefaultFontPath;
 };
 
@@ -93,8 +93,8 @@ struct Rendering {
   std::vector<PanelGeometry> panels{};  // one per Figure::panels entry, same order
 };
 
-// Throws std::invalid_argument for an inconsistent figure (mismatched x/y lengths, bad limits or sizes; the message
-// names the panel and series) and std::runtime_error when the font cannot be loaded (naming its path).
+// Throws std::invalid_argument for an inconsistent figure (mismatched x/y lengths, bad limits or sizes; the
+// message names the panel and series) and std::runtime_error when the font cannot be loaded (naming its path).
 Rendering render(const Figure& figure);
 
 // render() and encode; also throws std::runtime_error naming `path` when the file cannot be written.

@@ -12,7 +12,7 @@ namespace {
 
 constexpr int kMinPlotSide = 20;
 constexpr int kMinRightMargin = 16;
-constexpr int kXTickSpacingPx = 80;   // aim for about one x tick per this many pixels
+constexpr int kXTickSpacingPx = 80;  // aim for about one x tick per this many pixels
 constexpr int kYTickSpacingPx = 40;
 constexpr int kLabelClearancePx = 12;  // between neighbouring x tick labels
 constexpr int kMarginPasses = 5;
@@ -92,8 +92,8 @@ Pass lay_out_panels(const Figure& figure, TextRenderer& text, const TextSizes& s
     g.ylim = limits.y;
 
     layout.x_ticks = choose_ticks(
-        g.xlim, g.width, kXTickSpacingPx, 12, [&](const std::string& label) { return text.advance(label, sizes.tick); },
-        kLabelClearancePx);
+        g.xlim, g.width, kXTickSpacingPx, 12,
+        [&](const std::string& label) { return text.advance(label, sizes.tick); }, kLabelClearancePx);
     layout.y_ticks = choose_ticks(
         g.ylim, g.height, kYTickSpacingPx, 10, [&](const std::string&) { return tick_line; }, 4);
 
@@ -103,8 +103,8 @@ Pass lay_out_panels(const Figure& figure, TextRenderer& text, const TextSizes& s
     if (!layout.x_ticks.labels.empty()) {
       // The last x label is centred on its tick and may stick out past the plot area's right edge.
       const double last_tick_px = g.x_to_pixel(layout.x_ticks.ticks.values.back());
-      const double overhang = last_tick_px + text.advance(layout.x_ticks.labels.back(), sizes.tick) / 2.0 -
-                              (g.x + g.width);
+      const double overhang =
+          last_tick_px + text.advance(layout.x_ticks.labels.back(), sizes.tick) / 2.0 - (g.x + g.width);
       pass.needed.right = std::max(pass.needed.right, static_cast<int>(std::ceil(overhang)) + 4);
     }
     pass.panels.push_back(std::move(layout));

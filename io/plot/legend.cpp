@@ -13,8 +13,8 @@
 namespace trellis::plot {
 namespace {
 
-constexpr int kInset = 6;         // from the plot area's edges
-constexpr int kPadding = 6;       // inside the box
+constexpr int kInset = 6;    // from the plot area's edges
+constexpr int kPadding = 6;  // inside the box
 constexpr int kSwatchWidth = 28;
 constexpr int kSwatchGap = 6;
 constexpr double kMaxSwatchLineWidth = 4;
@@ -32,7 +32,8 @@ long covered_pixels(const Box& box, const PanelGeometry& g, const std::vector<st
   const int y0 = std::max(box.y, g.y) - g.y;
   const int y1 = std::min(box.y + box.height, g.y + g.height) - g.y;
   for (int row = y0; row < y1; ++row) {
-    for (int column = x0; column < x1; ++column) count += occupancy[static_cast<std::size_t>(row) * g.width + column];
+    for (int column = x0; column < x1; ++column)
+      count += occupancy[static_cast<std::size_t>(row) * g.width + column];
   }
   return count;
 }
@@ -44,7 +45,8 @@ Box best_box(int width, int height, const PanelGeometry& g, const std::vector<st
   const int top = g.y + kInset;
   const int bottom = g.y + g.height - kInset - height;
   const int centre_y = g.y + (g.height - height) / 2;
-  // upper right, upper left, lower left, lower right, centre right, centre left, lower centre, upper centre, centre
+  // upper right, upper left, lower left, lower right, centre right, centre left, lower centre, upper centre,
+  // centre
   const std::array<Box, 9> candidates{{{right, top, width, height},
                                        {left, top, width, height},
                                        {left, bottom, width, height},
@@ -107,7 +109,8 @@ std::vector<LegendEntry> legend_entries(const Panel& panel, const std::vector<Co
     add({c.filled ? LegendEntry::Swatch::Disc : LegendEntry::Swatch::Ring, c.color, LineStyle::Solid, c.width_px,
          c.label});
   }
-  for (const Segment& s : panel.segments) add({LegendEntry::Swatch::Line, s.color, LineStyle::Solid, s.width_px, s.label});
+  for (const Segment& s : panel.segments)
+    add({LegendEntry::Swatch::Line, s.color, LineStyle::Solid, s.width_px, s.label});
   for (const Band& b : panel.bands) add({LegendEntry::Swatch::Patch, b.color, LineStyle::Solid, 1.0, b.label});
   return entries;
 }
@@ -117,7 +120,8 @@ void draw_legend(Image& image, TextRenderer& text, const std::vector<LegendEntry
   if (entries.empty()) return;
   const int row_height = text.line_height(font_px) + 4;
   int widest_label = 0;
-  for (const LegendEntry& entry : entries) widest_label = std::max(widest_label, text.advance(entry.label, font_px));
+  for (const LegendEntry& entry : entries)
+    widest_label = std::max(widest_label, text.advance(entry.label, font_px));
   const int width = 2 * kPadding + kSwatchWidth + kSwatchGap + widest_label;
   const int height = 2 * kPadding + static_cast<int>(entries.size()) * row_height;
   const Box box = best_box(width, height, geometry, occupancy);

@@ -61,8 +61,9 @@ void Stroker::dash(double ax, double ay, double bx, double by) {
       travelled += step;
       if (phase_ >= period) {
         phase_ = 0;
-        if (pattern_.on == 0) mask_.add_capsule(ax + ux * travelled, ay + uy * travelled, ax + ux * travelled,
-                                                ay + uy * travelled, width_);
+        if (pattern_.on == 0)
+          mask_.add_capsule(ax + ux * travelled, ay + uy * travelled, ax + ux * travelled, ay + uy * travelled,
+                            width_);
       }
     }
   }

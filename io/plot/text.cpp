@@ -56,8 +56,8 @@ std::vector<char32_t> decode_utf8(std::string_view text) {
 
 struct Glyph {
   GrayBitmap bitmap;
-  int left = 0;  // bitmap offset from the pen position
-  int top = 0;   // rows from the top of the bitmap up to the baseline
+  int left = 0;        // bitmap offset from the pen position
+  int top = 0;         // rows from the top of the bitmap up to the baseline
   FT_Pos advance = 0;  // 26.6 fixed point
 };
 
@@ -100,7 +100,8 @@ struct TextRenderer::Impl {
         pitch >= 0 ? source.buffer : source.buffer - pitch * static_cast<std::ptrdiff_t>(source.rows - 1);
     for (unsigned row = 0; row < source.rows; ++row) {
       const unsigned char* line = first_row + pitch * static_cast<std::ptrdiff_t>(row);
-      std::copy(line, line + source.width, out.bitmap.coverage.begin() + static_cast<std::ptrdiff_t>(row * source.width));
+      std::copy(line, line + source.width,
+                out.bitmap.coverage.begin() + static_cast<std::ptrdiff_t>(row * source.width));
     }
     return glyphs.emplace(key, std::move(out)).first->second;
   }

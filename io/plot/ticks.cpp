@@ -32,8 +32,8 @@ std::string replace_minus_signs(const std::string& text) {
 
 std::string fixed_label(double value, int decimals) {
   std::array<char, 400> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::fixed,
-                                    decimals);
+  const auto result =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::fixed, decimals);
   return replace_minus_signs(std::string(buffer.data(), result.ptr));
 }
 
@@ -43,8 +43,8 @@ std::string scientific_label(double value, int step_exponent) {
   const int value_exponent = static_cast<int>(std::floor(std::log10(std::abs(value))));
   const int decimals = std::clamp(value_exponent - step_exponent, 0, 16);
   std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
-                                    std::chars_format::scientific, decimals);
+  const auto result =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::scientific, decimals);
   std::string text(buffer.data(), result.ptr);
   const std::size_t e = text.find('e');
   std::string mantissa = text.substr(0, e);
@@ -62,7 +62,8 @@ Ticks nice_ticks(double low, double high, int max_ticks) {
   max_ticks = std::max(max_ticks, 3);  // two ticks cannot cover a range that straddles a multiple of the step
   // Halves keep the span finite even for limits near +-DBL_MAX.
   const double half_span = high / 2 - low / 2;
-  const int base_exponent = static_cast<int>(std::floor(std::log10(half_span) + std::log10(2.0 / (max_ticks - 1))));
+  const int base_exponent =
+      static_cast<int>(std::floor(std::log10(half_span) + std::log10(2.0 / (max_ticks - 1))));
   // The smallest step that can cover the range lies in the decade of span / (max_ticks - 1) or the next one.
   for (int exponent = base_exponent - 1; exponent <= base_exponent + 2; ++exponent) {
     for (int mantissa : {1, 2, 5}) {

@@ -7,8 +7,8 @@
 namespace trellis::plot {
 
 struct Ticks {
-  double step = 0;            // mantissa * 10^exponent
-  int mantissa = 1;           // 1, 2 or 5
+  double step = 0;   // mantissa * 10^exponent
+  int mantissa = 1;  // 1, 2 or 5
   int exponent = 0;
   std::vector<double> values;  // ascending, exact multiples of step (computed from integers, never accumulated)
 };

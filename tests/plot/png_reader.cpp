@@ -67,7 +67,8 @@ Image decode_png(const std::vector<std::uint8_t>& png) {
   }
   std::vector<std::uint8_t> compressed;
   for (const PngChunk& chunk : chunks) {
-    if (chunk.stored_crc != chunk.computed_crc) throw std::runtime_error("PNG reader: CRC mismatch in " + chunk.type);
+    if (chunk.stored_crc != chunk.computed_crc)
+      throw std::runtime_error("PNG reader: CRC mismatch in " + chunk.type);
     if (chunk.type == "IDAT") compressed.insert(compressed.end(), chunk.data.begin(), chunk.data.end());
   }
   const std::vector<std::uint8_t>& header = chunks.front().data;

@@ -1,14 +1,13 @@
 // Whole figures, checked through the PNG file: written with write_png, read back with the test's own decoder,
 // then inspected pixel by pixel at positions computed from the reported panel geometry.
 
-#include "io/plot/figure.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/plot/figure.h"
 #include "io/plot/png_encoder.h"
 #include "tests/plot/png_reader.h"
 
@@ -23,8 +22,8 @@ std::string temp_path(const std::string& name) {
 }
 
 struct Written {
-  Image image;                         // decoded from the file
-  std::vector<PanelGeometry> panels;   // from render()
+  Image image;                        // decoded from the file
+  std::vector<PanelGeometry> panels;  // from render()
 };
 
 Written write_and_read(const Figure& figure, const std::string& name) {
@@ -37,7 +36,8 @@ Written write_and_read(const Figure& figure, const std::string& name) {
 
 bool is_colour(const Image& image, int x, int y, Color c, int tolerance = 60) {
   const std::uint8_t* p = image.pixel(x, y);
-  return std::abs(p[0] - c.r) <= tolerance && std::abs(p[1] - c.g) <= tolerance && std::abs(p[2] - c.b) <= tolerance;
+  return std::abs(p[0] - c.r) <= tolerance && std::abs(p[1] - c.g) <= tolerance &&
+         std::abs(p[2] - c.b) <= tolerance;
 }
 
 int row_of(const PanelGeometry& g, double y) { return static_cast<int>(std::floor(g.y_to_pixel(y))); }
@@ -255,7 +255,8 @@ TEST(plotRender, LongSeriesKeepPeaksWhenDecimated) {
     const int column = column_of(g, 12345);
     bool peak_lit = false;
     for (int x = column - 1; x <= column + 1; ++x) {
-      for (int y = row_of(g, 1) - 2; y <= row_of(g, 1) + 2; ++y) peak_lit = peak_lit || is_colour(out.image, x, y, kRed);
+      for (int y = row_of(g, 1) - 2; y <= row_of(g, 1) + 2; ++y)
+        peak_lit = peak_lit || is_colour(out.image, x, y, kRed);
     }
     EXPECT_TRUE(peak_lit);
   }
@@ -367,8 +368,9 @@ TEST(plotRender, PanelHeightOverrideAndTextInk) {
   };
   EXPECT_GT(dark_pixels_in(0, 0, out.image.width, first.y - 2), 30) << "figure title";
   EXPECT_GT(dark_pixels_in(0, first.y, 20, first.y + first.height), 20) << "y label";
-  EXPECT_GT(dark_pixels_in(first.x, first.y + first.height + 12, first.x + first.width,
-                           first.y + first.height + 60), 30) << "x tick labels and x label";
+  EXPECT_GT(
+      dark_pixels_in(first.x, first.y + first.height + 12, first.x + first.width, first.y + first.height + 60), 30)
+      << "x tick labels and x label";
 }
 
 }  // namespace

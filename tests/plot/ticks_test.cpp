@@ -39,8 +39,8 @@ TEST(plotTicks, TakesTheSmallestStepThatFits) {
 }
 
 TEST(plotTicks, NeverMoreThanAllowed) {
-  const double ranges[][2] = {{0, 1}, {-7.3, 12.9}, {1e-9, 3e-9}, {-1e300, 1e300}, {-8e307, 8e307},
-                              {1e15, 1e15 + 7}, {0.55, 0.95}};
+  const double ranges[][2] = {{0, 1},          {-7.3, 12.9},     {1e-9, 3e-9}, {-1e300, 1e300},
+                              {-8e307, 8e307}, {1e15, 1e15 + 7}, {0.55, 0.95}};
   for (const auto& range : ranges) {
     for (int max_ticks = 3; max_ticks <= 12; ++max_ticks) {
       const Ticks ticks = nice_ticks(range[0], range[1], max_ticks);
@@ -79,9 +79,9 @@ TEST(plotTicks, LabelsShareTheirDecimalsAndUseAUnicodeMinus) {
 }
 
 TEST(plotTicks, LargeAndTinyValuesUseScientificNotation) {
-  EXPECT_EQ(tick_labels(nice_ticks(0, 4e6, 5)),
-            (std::vector<std::string>{"0", "1e6", "2e6", "3e6", "4e6"}));
-  EXPECT_EQ(tick_labels(nice_ticks(0, 3e-5, 4)), (std::vector<std::string>{"0", "1e\u22125", "2e\u22125", "3e\u22125"}));
+  EXPECT_EQ(tick_labels(nice_ticks(0, 4e6, 5)), (std::vector<std::string>{"0", "1e6", "2e6", "3e6", "4e6"}));
+  EXPECT_EQ(tick_labels(nice_ticks(0, 3e-5, 4)),
+            (std::vector<std::string>{"0", "1e\u22125", "2e\u22125", "3e\u22125"}));
   EXPECT_EQ(tick_labels(nice_ticks(1e6, 1.5e6, 6))[1], "1.1e6");
 }
 
