@@ -90,8 +90,14 @@ std::string render(std::string_view interface_attrs, bool multicast, const std::
 std::string loopback_config(const LoopbackConfig& config) {
   check_participant_index(config.max_auto_participant_index);
   check_text("discovery_tag", config.discovery_tag);
-  const std::vector<std::string> peers =
-      config.multicast ? std::vector<std::string>{} : std::vector<std::string>{"127.0.0.1"};
+  std::vector<std::string> peers;
+  if (!config.multicast) peers.push_back("127.0.0.1");
+  for (const auto& p : config.extra_peers) {
+    if (!looks_like_ipv4(p) || p.rfind("127.", 0) != 0)
+      throw std::invalid_argument("loopback_config: peer '" + p + "' is not a loopback address (127.0.0.0/8)");
+    if (config.multicast) throw std::invalid_argument("loopback_config: extra_peers need multicast = false");
+    if (p != "127.0.0.1") peers.push_back(p);
+  }
   return render("name=\"lo\"", config.multicast, peers, config.discovery_tag, config.max_auto_participant_index,
                 true);
 }

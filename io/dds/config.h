@@ -25,6 +25,9 @@ struct LoopbackConfig {
   // Unicast discovery only: the number of participants (processes) that can find each other on this machine is
   // max_auto_participant_index + 1 per domain id.
   int max_auto_participant_index = 50;
+  // Unicast discovery only: further loopback peers besides 127.0.0.1 (e.g. "127.0.0.2"); each must be an IPv4
+  // address in 127.0.0.0/8, anything else is refused.
+  std::vector<std::string> extra_peers{};
 };
 
 // The XML configuration for loopback-only operation. Throws std::invalid_argument on a bad value.

@@ -24,6 +24,14 @@ TEST(DdsConfig, LoopbackUnicastStaysOnLo) {
   EXPECT_EQ(x.find("<Peer "), x.rfind("<Peer "));
 }
 
+TEST(DdsConfig, LoopbackExtraPeersMustBeLoopback) {
+  const std::string x = loopback_config({.discovery_tag = "t3", .extra_peers = {"127.0.0.2"}});
+  EXPECT_TRUE(contains(x, "<Peer Address=\"127.0.0.1\"/><Peer Address=\"127.0.0.2\"/>")) << x;
+  EXPECT_THROW(loopback_config({.extra_peers = {"192.168.1.2"}}), std::invalid_argument);
+  EXPECT_THROW(loopback_config({.extra_peers = {"localhost"}}), std::invalid_argument);
+  EXPECT_THROW(loopback_config({.multicast = true, .extra_peers = {"127.0.0.2"}}), std::invalid_argument);
+}
+
 TEST(DdsConfig, LoopbackMulticastOnLo) {
   const std::string x = loopback_config({.discovery_tag = "t2", .multicast = true});
   EXPECT_TRUE(contains(x, "<NetworkInterface name=\"lo\" multicast=\"true\"/>")) << x;
