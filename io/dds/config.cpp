@@ -14,12 +14,23 @@ std::string xml_escape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -30,7 +41,8 @@ namespace {
 void check_participant_index(int max_index) {
   // Cyclone's default port mapping leaves room for roughly 120 participant indices per domain.
   if (max_index < 0 || max_index > 119)
-    throw std::invalid_argument("max_auto_participant_index must be in [0, 119], got " + std::to_string(max_index));
+    throw std::invalid_argument("max_auto_participant_index must be in [0, 119], got " +
+                                std::to_string(max_index));
 }
 
 void check_text(std::string_view what, std::string_view value) {
@@ -43,8 +55,10 @@ bool looks_like_ipv4(std::string_view s) {
   if (s.empty()) return false;
   int dots = 0;
   for (char c : s) {
-    if (c == '.') ++dots;
-    else if (c < '0' || c > '9') return false;
+    if (c == '.')
+      ++dots;
+    else if (c < '0' || c > '9')
+      return false;
   }
   return dots == 3;
 }
@@ -112,9 +126,10 @@ std::string network_config(const NetworkConfig& config) {
     check_text("peer", p);
   }
   if (!config.multicast && config.peers.empty())
-    throw std::invalid_argument("network_config: without multicast, list the unicast peers (the machines to reach)");
-  const std::string attrs = (looks_like_ipv4(config.interface) ? "address=\"" : "name=\"") +
-                            xml_escape(config.interface) + "\"";
+    throw std::invalid_argument(
+        "network_config: without multicast, list the unicast peers (the machines to reach)");
+  const std::string attrs =
+      (looks_like_ipv4(config.interface) ? "address=\"" : "name=\"") + xml_escape(config.interface) + "\"";
   return render(attrs, config.multicast, config.peers, config.discovery_tag, config.max_auto_participant_index,
                 false);
 }

@@ -35,7 +35,7 @@ std::string loopback_config(const LoopbackConfig& config = {});
 
 struct NetworkConfig {
   // The interface: a name ("wlan0", "eth0", "lo") or an IPv4 address of this machine ("192.168.131.20").
-  std::string interface{};
+  std::string interface {};
   // Multicast discovery on the interface. On Wi-Fi, multicast is slow and lossy: prefer false with unicast peers.
   bool multicast = false;
   // Unicast discovery peers (addresses or host names), e.g. the robot's and the operator station's addresses.

@@ -9,15 +9,15 @@ std::shared_ptr<const Entity> create_topic(const Participant& participant, const
   // Cyclone 0.10 lets one topic name carry several types (XTypes); ROS 2 and trellis allow one. A second type on a
   // name this process already uses is a wiring error: refuse it. (Across processes, endpoints of different types
   // simply never match; a reader then sees no writer.)
-  const dds_entity_t existing = dds_find_topic(DDS_FIND_SCOPE_LOCAL_DOMAIN, participant.handle(), dds_name.c_str(),
-                                               nullptr, 0);
+  const dds_entity_t existing =
+      dds_find_topic(DDS_FIND_SCOPE_LOCAL_DOMAIN, participant.handle(), dds_name.c_str(), nullptr, 0);
   if (existing > 0) {
     char type[256] = "";
     const dds_return_t rc = dds_get_type_name(existing, type, sizeof type);
     (void)dds_delete(existing);
     if (rc >= 0 && std::string_view(type) != desc.m_typename)
-      throw Error("create topic '" + dds_name + "' of type " + desc.m_typename + ": type mismatch, the topic exists in" +
-                      " this process with type " + type,
+      throw Error("create topic '" + dds_name + "' of type " + desc.m_typename +
+                      ": type mismatch, the topic exists in" + " this process with type " + type,
                   DDS_RETCODE_PRECONDITION_NOT_MET);
   }
   const dds_entity_t t = dds_create_topic(participant.handle(), &desc, dds_name.c_str(), nullptr, nullptr);

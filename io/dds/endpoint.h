@@ -5,11 +5,6 @@
 // Writer from one thread at a time.
 #pragma once
 
-#include "io/dds/error.h"
-#include "io/dds/messages.h"
-#include "io/dds/participant.h"
-#include "io/dds/qos.h"
-
 #include <dds/dds.h>
 
 #include <chrono>
@@ -20,9 +15,15 @@
 #include <string_view>
 #include <vector>
 
+#include "io/dds/error.h"
+#include "io/dds/messages.h"
+#include "io/dds/participant.h"
+#include "io/dds/qos.h"
+
 namespace trellis::dds {
 
-using MonotonicClock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux, shared by all processes of a machine
+using MonotonicClock =
+    std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux, shared by all processes of a machine
 
 namespace detail {
 std::shared_ptr<const Entity> create_topic(const Participant& participant, const dds_topic_descriptor_t& desc,
@@ -54,7 +55,7 @@ class Topic {
     return Topic(participant, std::move(dds_name), Raw{});
   }
 
-  const std::string& name() const noexcept { return name_; }           // the DDS name, "rt/cmd_vel"
+  const std::string& name() const noexcept { return name_; }  // the DDS name, "rt/cmd_vel"
   std::string type_name() const { return detail::entity_type_name(entity_->handle()); }  // as DDS reports it
   dds_entity_t handle() const noexcept { return entity_->handle(); }
   dds_entity_t participant() const noexcept { return participant_; }
@@ -74,10 +75,10 @@ class Topic {
 // What one take_latest() call found.
 struct TakeInfo {
   MonotonicClock::time_point received{};  // when this call found the sample (see Reader::take_latest)
-  int64_t source_timestamp = 0;            // the writer's clock at write(), ns since the epoch (dds_time_t)
-  uint32_t taken = 0;                      // samples removed from the reader: valid and invalid
-  uint32_t superseded = 0;                 // valid samples dropped because a newer one came in the same call
-  uint32_t invalid = 0;                    // samples without data (writer disposed, unregistered or lost)
+  int64_t source_timestamp = 0;           // the writer's clock at write(), ns since the epoch (dds_time_t)
+  uint32_t taken = 0;                     // samples removed from the reader: valid and invalid
+  uint32_t superseded = 0;                // valid samples dropped because a newer one came in the same call
+  uint32_t invalid = 0;                   // samples without data (writer disposed, unregistered or lost)
 };
 
 struct ReaderStats {
@@ -106,8 +107,8 @@ class Reader {
       if (reserve) MessageTraits<T>::reserve(slots_[i].get(), reserve);
     }
   }
-  Reader(const Participant& participant, std::string_view ros_topic, const QosProfile& qos = QosProfile::ros_default(),
-         uint32_t reserve = MessageTraits<T>::default_reserve)
+  Reader(const Participant& participant, std::string_view ros_topic,
+         const QosProfile& qos = QosProfile::ros_default(), uint32_t reserve = MessageTraits<T>::default_reserve)
       : Reader(Topic<T>(participant, ros_topic), qos, reserve) {}
 
   Reader(const Reader&) = delete;
@@ -120,16 +121,8 @@ class Reader {
   // notifications: the writer disposed or left) are skipped and counted. The reception time is the monotonic time
   // of this call: a sample is at most one polling period older than that. Flat types only; use Sample<T> for
   // types with sequences.
-  bool take_latest(T& out)
-    requires MessageTraits<T>::flat
-  {
-    return take_impl(out, nullptr);
-  }
-  bool take_latest(T& out, TakeInfo& info)
-    requires MessageTraits<T>::flat
-  {
-    return take_impl(out, &info);
-  }
+  bool take_latest(T& out) requires MessageTraits<T>::flat { return take_impl(out, nullptr); }
+  bool take_latest(T& out, TakeInfo& info) requires MessageTraits<T>::flat { return take_impl(out, &info); }
   // Any type. out's buffers grow to the largest message seen and are then reused.
   bool take_latest(Sample<T>& out) { return take_impl(out.get(), nullptr); }
   bool take_latest(Sample<T>& out, TakeInfo& info) { return take_impl(out.get(), &info); }
@@ -193,9 +186,9 @@ class Reader {
 };
 
 struct WriterStats {
-  uint64_t written = 0;     // successful write() calls
-  uint64_t failed = 0;      // failed write() calls (timeouts included)
-  uint64_t timeouts = 0;    // failed because a reliable history stayed full for max_blocking_time
+  uint64_t written = 0;                      // successful write() calls
+  uint64_t failed = 0;                       // failed write() calls (timeouts included)
+  uint64_t timeouts = 0;                     // failed because a reliable history stayed full for max_blocking_time
   dds_return_t last_error = DDS_RETCODE_OK;  // the return code of the last failure
 };
 
@@ -203,8 +196,10 @@ template <Message T>
 class Writer {
  public:
   explicit Writer(const Topic<T>& topic, const QosProfile& qos = QosProfile::ros_default())
-      : topic_name_(topic.name()), entity_(detail::create_writer(topic.entity(), topic.participant(), qos, topic_name_)) {}
-  Writer(const Participant& participant, std::string_view ros_topic, const QosProfile& qos = QosProfile::ros_default())
+      : topic_name_(topic.name()),
+        entity_(detail::create_writer(topic.entity(), topic.participant(), qos, topic_name_)) {}
+  Writer(const Participant& participant, std::string_view ros_topic,
+         const QosProfile& qos = QosProfile::ros_default())
       : Writer(Topic<T>(participant, ros_topic), qos) {}
 
   Writer(const Writer&) = delete;

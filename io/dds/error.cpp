@@ -14,7 +14,8 @@ std::string compose(std::string_view context, dds_return_t code) {
 }
 }  // namespace
 
-Error::Error(std::string_view context, dds_return_t code) : std::runtime_error(compose(context, code)), code_(code) {}
+Error::Error(std::string_view context, dds_return_t code)
+    : std::runtime_error(compose(context, code)), code_(code) {}
 
 std::string retcode_text(dds_return_t code) {
   const char* text = dds_strretcode(code);

@@ -2,16 +2,9 @@
 //
 // The generated types are plain C structs named <pkg>_msg_dds__<Name>_ (geometry_msgs_msg_dds__Twist_). Most are
 // flat: every field is inline (strings are bounded char arrays), so they copy with '=' and need no cleanup. Joy
-// and ObstacleArray hold sequences ({_maximum, _length, _buffer, _release}) whose buffers are heap memory: hold those
-// in a Sample<T>, which frees them, copies deeply, and reuses its buffers.
+// and ObstacleArray hold sequences ({_maximum, _length, _buffer, _release}) whose buffers are heap memory: hold
+// those in a Sample<T>, which frees them, copies deeply, and reuses its buffers.
 #pragma once
-
-#include "builtin_interfaces.h"
-#include "geometry_msgs.h"
-#include "nav_msgs.h"
-#include "sensor_msgs.h"
-#include "std_msgs.h"
-#include "trellis_msgs.h"
 
 #include <dds/dds.h>
 
@@ -21,6 +14,13 @@
 #include <new>
 #include <span>
 #include <type_traits>
+
+#include "builtin_interfaces.h"
+#include "geometry_msgs.h"
+#include "nav_msgs.h"
+#include "sensor_msgs.h"
+#include "std_msgs.h"
+#include "trellis_msgs.h"
 
 namespace trellis::dds {
 
@@ -99,7 +99,8 @@ template <class Seq>
 void seq_resize(Seq& seq, uint32_t n) {
   using E = SequenceElement<Seq>;
   seq_reserve(seq, n);
-  if (n > seq._length) std::memset(static_cast<void*>(seq._buffer + seq._length), 0, sizeof(E) * (n - seq._length));
+  if (n > seq._length)
+    std::memset(static_cast<void*>(seq._buffer + seq._length), 0, sizeof(E) * (n - seq._length));
   seq._length = n;
 }
 
@@ -129,21 +130,23 @@ template <class T>
 struct MessageTraits;
 
 template <class T>
-concept Message = requires { MessageTraits<T>::descriptor(); };
+concept Message = requires {
+  MessageTraits<T>::descriptor();
+};
 
 template <class T>
 inline constexpr bool is_flat_message_v = MessageTraits<T>::flat;
 
-#define TRELLIS_DDS_FLAT_MESSAGE(CType, RosName)                                           \
-  template <>                                                                              \
-  struct MessageTraits<CType> {                                                            \
-    static const dds_topic_descriptor_t& descriptor() noexcept { return CType##_desc; }    \
-    static constexpr const char* ros_type = RosName;                                       \
-    static constexpr bool flat = true;                                                     \
-    static constexpr uint32_t default_reserve = 0;                                         \
-    static void copy(const CType& src, CType& dst) noexcept { dst = src; }                 \
-    static void reserve(CType&, uint32_t) noexcept {}                                      \
-  };                                                                                       \
+#define TRELLIS_DDS_FLAT_MESSAGE(CType, RosName)                                        \
+  template <>                                                                           \
+  struct MessageTraits<CType> {                                                         \
+    static const dds_topic_descriptor_t& descriptor() noexcept { return CType##_desc; } \
+    static constexpr const char* ros_type = RosName;                                    \
+    static constexpr bool flat = true;                                                  \
+    static constexpr uint32_t default_reserve = 0;                                      \
+    static void copy(const CType& src, CType& dst) noexcept { dst = src; }              \
+    static void reserve(CType&, uint32_t) noexcept {}                                   \
+  };                                                                                    \
   static_assert(std::is_trivially_copyable_v<CType>)
 
 TRELLIS_DDS_FLAT_MESSAGE(builtin_interfaces_msg_dds__Time_, "builtin_interfaces/msg/Time");
@@ -239,7 +242,8 @@ class Sample {
 
  private:
   void release() noexcept {
-    if constexpr (!MessageTraits<T>::flat) dds_sample_free(&v_, &MessageTraits<T>::descriptor(), DDS_FREE_CONTENTS);
+    if constexpr (!MessageTraits<T>::flat)
+      dds_sample_free(&v_, &MessageTraits<T>::descriptor(), DDS_FREE_CONTENTS);
     v_ = T{};
   }
   T v_;

@@ -1,8 +1,8 @@
 #include "io/dds/participant.h"
 
-#include "io/dds/error.h"
-
 #include <string>
+
+#include "io/dds/error.h"
 
 namespace trellis::dds {
 

@@ -32,8 +32,8 @@ class Entity {
 }  // namespace detail
 
 // A DDS domain created in this process with an explicit configuration (the XML of loopback_config() or
-// network_config(), or anything CYCLONEDDS_URI accepts). One Domain per domain id per process: every Participant on
-// that id in this process uses it. Without a Domain, participants use the CYCLONEDDS_URI environment variable.
+// network_config(), or anything CYCLONEDDS_URI accepts). One Domain per domain id per process: every Participant
+// on that id in this process uses it. Without a Domain, participants use the CYCLONEDDS_URI environment variable.
 class Domain {
  public:
   // Throws Error for an invalid domain id (> kMaxDomainId), an invalid configuration, or when this process already

@@ -36,11 +36,11 @@ QosPtr make_qos(const QosProfile& p, Endpoint endpoint) {
   if (p.max_blocking_time.count() < 0) throw std::invalid_argument("QoS: max_blocking_time must not be negative");
   QosPtr q(dds_create_qos());
   if (!q) throw std::bad_alloc();
-  dds_qset_reliability(q.get(),
-                       p.reliability == Reliability::Reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
-                       static_cast<dds_duration_t>(p.max_blocking_time.count()));
-  dds_qset_durability(q.get(),
-                      p.durability == Durability::Volatile ? DDS_DURABILITY_VOLATILE : DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_reliability(
+      q.get(), p.reliability == Reliability::Reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+      static_cast<dds_duration_t>(p.max_blocking_time.count()));
+  dds_qset_durability(
+      q.get(), p.durability == Durability::Volatile ? DDS_DURABILITY_VOLATILE : DDS_DURABILITY_TRANSIENT_LOCAL);
   if (p.history == History::KeepLast)
     dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, p.depth);
   else

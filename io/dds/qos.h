@@ -37,11 +37,26 @@ struct QosProfile {
   // "best_effort"). Throws std::invalid_argument for any other name.
   static QosProfile from_name(std::string_view name);
 
-  QosProfile& with_depth(int32_t d) { depth = d; return *this; }
-  QosProfile& with_reliability(Reliability r) { reliability = r; return *this; }
-  QosProfile& with_durability(Durability d) { durability = d; return *this; }
-  QosProfile& with_history(History h) { history = h; return *this; }
-  QosProfile& with_max_blocking_time(std::chrono::nanoseconds t) { max_blocking_time = t; return *this; }
+  QosProfile& with_depth(int32_t d) {
+    depth = d;
+    return *this;
+  }
+  QosProfile& with_reliability(Reliability r) {
+    reliability = r;
+    return *this;
+  }
+  QosProfile& with_durability(Durability d) {
+    durability = d;
+    return *this;
+  }
+  QosProfile& with_history(History h) {
+    history = h;
+    return *this;
+  }
+  QosProfile& with_max_blocking_time(std::chrono::nanoseconds t) {
+    max_blocking_time = t;
+    return *this;
+  }
 };
 
 struct QosDeleter {

@@ -1,10 +1,10 @@
 // Heap allocations on the hot paths, counted per thread by io/dds/testing/alloc_counter.cpp, against a peer
 // process on loopback (the real path: the sample arrives from the network, Cyclone's receive thread stores it, the
 // tick's take_latest deserialises it).
+#include <cstdio>
+
 #include "io/dds/testing/alloc_counter.h"
 #include "tests/dds/test_support.h"
-
-#include <cstdio>
 
 namespace trellis::dds::test {
 namespace {
@@ -14,9 +14,9 @@ using testing::AllocCount;
 using testing::AllocScope;
 
 struct PathAllocs {
-  AllocCount write;        // all write() calls
-  AllocCount take_hit;     // take_latest() calls that returned a sample
-  AllocCount take_miss;    // take_latest() calls that found nothing
+  AllocCount write;      // all write() calls
+  AllocCount take_hit;   // take_latest() calls that returned a sample
+  AllocCount take_miss;  // take_latest() calls that found nothing
   uint64_t writes = 0, hits = 0, misses = 0;
 };
 
@@ -26,8 +26,8 @@ template <class T>
 PathAllocs measure(uint32_t domain_id, void (*make)(T&, int), int warmup, int rounds) {
   TestDomain d(domain_id);
   Participant p(d.domain);
-  ChildProcess peer(kPeer, {"--mode", "echo", "--domain", std::to_string(domain_id), "--tag", d.tag, "--seconds",
-                            "50"});
+  ChildProcess peer(kPeer,
+                    {"--mode", "echo", "--domain", std::to_string(domain_id), "--tag", d.tag, "--seconds", "50"});
   EXPECT_TRUE(peer.started());
   Writer<T> w(Topic<T>(p, test_topic<T>("/in")));
   Reader<T> r(Topic<T>(p, test_topic<T>("/out")));
@@ -79,13 +79,14 @@ PathAllocs measure(uint32_t domain_id, void (*make)(T&, int), int warmup, int ro
 }
 
 void report(const char* what, const PathAllocs& a) {
-  std::printf("[alloc] %s: write %llu allocs / %llu frees over %llu calls; take_latest hit %llu / %llu over %llu; "
-              "miss %llu / %llu over %llu\n",
-              what, (unsigned long long)a.write.allocations, (unsigned long long)a.write.frees,
-              (unsigned long long)a.writes, (unsigned long long)a.take_hit.allocations,
-              (unsigned long long)a.take_hit.frees, (unsigned long long)a.hits,
-              (unsigned long long)a.take_miss.allocations, (unsigned long long)a.take_miss.frees,
-              (unsigned long long)a.misses);
+  std::printf(
+      "[alloc] %s: write %llu allocs / %llu frees over %llu calls; take_latest hit %llu / %llu over %llu; "
+      "miss %llu / %llu over %llu\n",
+      what, (unsigned long long)a.write.allocations, (unsigned long long)a.write.frees,
+      (unsigned long long)a.writes, (unsigned long long)a.take_hit.allocations,
+      (unsigned long long)a.take_hit.frees, (unsigned long long)a.hits,
+      (unsigned long long)a.take_miss.allocations, (unsigned long long)a.take_miss.frees,
+      (unsigned long long)a.misses);
 }
 
 TEST(DdsAlloc, CounterInterposesMalloc) {
@@ -147,7 +148,8 @@ TEST(DdsAlloc, OtherTypesAreReported) {
   report("Imu (320 B)", imu);
   EXPECT_EQ(imu.take_miss.allocations, 0u);
   EXPECT_TRUE(amortised_zero(imu.take_hit.allocations, imu.hits)) << imu.take_hit.allocations;
-  // What the controller writes every tick besides cmd_vel: telemetry (about 210 B) and the stick target (about 60 B).
+  // What the controller writes every tick besides cmd_vel: telemetry (about 210 B) and the stick target (about 60
+  // B).
   const PathAllocs tel = measure<m::SharedControlTelemetry>(
       154, [](m::SharedControlTelemetry& t, int k) { fill(t, k); }, 200, 2000);
   report("SharedControlTelemetry", tel);

@@ -1,11 +1,11 @@
 // Configuration builders, QoS profiles, ROS 2 name mapping, and the errors the wrapper raises.
-#include "tests/dds/test_support.h"
-
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+
+#include "tests/dds/test_support.h"
 
 namespace trellis::dds::test {
 namespace {
@@ -46,8 +46,10 @@ TEST(DdsConfig, TagIsEscaped) {
 }
 
 TEST(DdsConfig, NetworkConfig) {
-  const std::string by_name = network_config({.interface = "wlan0", .multicast = false,
-                                              .peers = {"192.168.131.1", "operator.local"}, .discovery_tag = "husky"});
+  const std::string by_name = network_config({.interface = "wlan0",
+                                              .multicast = false,
+                                              .peers = {"192.168.131.1", "operator.local"},
+                                              .discovery_tag = "husky"});
   EXPECT_TRUE(contains(by_name, "<NetworkInterface name=\"wlan0\" multicast=\"false\"/>")) << by_name;
   EXPECT_TRUE(contains(by_name, "<Peer Address=\"192.168.131.1\"/><Peer Address=\"operator.local\"/>")) << by_name;
   const std::string by_address = network_config({.interface = "192.168.131.20", .multicast = true});
@@ -134,7 +136,9 @@ TEST(DdsErrors, InvalidDomainId) {
 
 TEST(DdsErrors, InvalidConfiguration) {
   try {
-    Domain d(191, "<CycloneDDS><Domain Id=\"any\"><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>");
+    Domain d(191,
+             "<CycloneDDS><Domain "
+             "Id=\"any\"><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>");
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_LT(e.code(), 0);
@@ -169,7 +173,6 @@ TEST(DdsErrors, TopicTypeMismatch) {
   }
 }
 
-
 // ---- the ROS 2 package io/dds/ros2/trellis_msgs matches io/dds/idl/trellis_msgs.idl --------------------------
 
 std::string read_file(const std::string& path) {
@@ -182,9 +185,10 @@ std::string read_file(const std::string& path) {
 // .msg type -> IDL type, as rosidl maps them.
 std::string msg_to_idl_type(std::string t) {
   static const std::map<std::string, std::string> prim = {
-      {"float64", "double"}, {"float32", "float"}, {"bool", "boolean"}, {"uint8", "uint8"}, {"int8", "int8"},
-      {"uint16", "uint16"},  {"int16", "int16"},   {"uint32", "uint32"}, {"int32", "int32"}, {"uint64", "uint64"},
-      {"int64", "int64"},    {"std_msgs/Header", "std_msgs::msg::dds_::Header_"}};
+      {"float64", "double"}, {"float32", "float"}, {"bool", "boolean"},
+      {"uint8", "uint8"},    {"int8", "int8"},     {"uint16", "uint16"},
+      {"int16", "int16"},    {"uint32", "uint32"}, {"int32", "int32"},
+      {"uint64", "uint64"},  {"int64", "int64"},   {"std_msgs/Header", "std_msgs::msg::dds_::Header_"}};
   std::smatch mm;
   if (std::regex_match(t, mm, std::regex(R"((\w+)\[<=(\d+)\])")))
     return "sequence<trellis_msgs::msg::dds_::" + mm[1].str() + "_, " + mm[2].str() + ">";

@@ -1,8 +1,8 @@
 // Cross-process tests: this process against trellis_dds_peer, started here on loopback and stopped here.
-#include "tests/dds/test_support.h"
-
 #include <algorithm>
 #include <set>
+
+#include "tests/dds/test_support.h"
 
 namespace trellis::dds::test {
 namespace {
@@ -127,11 +127,12 @@ TEST(DdsCrossProcess, FrozenReaderNeverStallsTheWriter) {
   Participant p(d.domain);
   auto peer = start_peer("echo", 198, d.tag);
   const std::string topic = test_topic<m::Joy>("/in");
-  // Long max_blocking_time on the keep-last writer: if it ever blocked, that would show far above scheduling noise.
+  // Long max_blocking_time on the keep-last writer: if it ever blocked, that would show far above scheduling
+  // noise.
   Writer<m::Joy> keep_last(Topic<m::Joy>(p, topic), QosProfile::ros_default().with_max_blocking_time(1s));
   Writer<m::Joy> keep_all(Topic<m::Joy>(p, topic), QosProfile::ros_default()
-                                                        .with_history(History::KeepAll)
-                                                        .with_max_blocking_time(std::chrono::milliseconds(20)));
+                                                       .with_history(History::KeepAll)
+                                                       .with_max_blocking_time(std::chrono::milliseconds(20)));
   ASSERT_TRUE(keep_last.wait_for_readers(1, 10000ms));
   ASSERT_TRUE(keep_all.wait_for_readers(1, 10000ms));
   Sample<m::Joy> big;
@@ -148,7 +149,7 @@ TEST(DdsCrossProcess, FrozenReaderNeverStallsTheWriter) {
     worst = std::max(worst, std::chrono::steady_clock::now() - t0);
   }
   EXPECT_LT(worst, 300ms) << "keep-last worst write " << std::chrono::duration<double, std::milli>(worst).count()
-                         << " ms";
+                          << " ms";
 
   bool failed = false;
   auto failed_after = std::chrono::nanoseconds::zero();

@@ -8,14 +8,13 @@
 //       idl/ros2_like.idl): publishes geometry_msgs PoseStamped on trellis_test/ros2like/pose every 5 ms with
 //       pose.position.x = k, frame_id "map", except a 300-character frame_id when k % 10 == 5; echoes
 //       sensor_msgs Joy from trellis_test/ros2like/joy_in to trellis_test/ros2like/joy_out.
-#include "tests/dds/test_support.h"
-
-#include "ros2_like.h"
-
 #include <atomic>
 #include <csignal>
 #include <iostream>
 #include <string>
+
+#include "ros2_like.h"
+#include "tests/dds/test_support.h"
 
 namespace {
 
@@ -50,23 +49,27 @@ struct EchoAll<std::tuple<T...>> {
 
 // A copy of an idlc descriptor under another type name.
 dds_topic_descriptor_t renamed(const dds_topic_descriptor_t& d, const char* type_name) {
-  return dds_topic_descriptor_t{d.m_size,  d.m_align, d.m_flagset,         d.m_nkeys,        type_name,
-                                d.m_keys,  d.m_nops,  d.m_ops,             d.m_meta,         d.type_information,
-                                d.type_mapping, d.restrict_data_representation};
+  return dds_topic_descriptor_t{d.m_size,  d.m_align,          d.m_flagset,    d.m_nkeys,
+                                type_name, d.m_keys,           d.m_nops,       d.m_ops,
+                                d.m_meta,  d.type_information, d.type_mapping, d.restrict_data_representation};
 }
 
 int run_ros2like(const Participant& p, std::chrono::steady_clock::time_point deadline) {
   static const dds_topic_descriptor_t pose_desc =
       renamed(trellis_test_ros2like_PoseStamped__desc, "geometry_msgs::msg::dds_::PoseStamped_");
-  static const dds_topic_descriptor_t joy_desc = renamed(trellis_test_ros2like_Joy__desc, "sensor_msgs::msg::dds_::Joy_");
+  static const dds_topic_descriptor_t joy_desc =
+      renamed(trellis_test_ros2like_Joy__desc, "sensor_msgs::msg::dds_::Joy_");
   const QosPtr qos = make_qos(QosProfile::ros_default());  // writer QoS (XCDR1), used for the reader as well
   const dds_entity_t pose_topic = check(
       dds_create_topic(p.handle(), &pose_desc, "rt/trellis_test/ros2like/pose", nullptr, nullptr), "pose topic");
-  const dds_entity_t joy_in = check(
-      dds_create_topic(p.handle(), &joy_desc, "rt/trellis_test/ros2like/joy_in", nullptr, nullptr), "joy_in topic");
-  const dds_entity_t joy_out = check(
-      dds_create_topic(p.handle(), &joy_desc, "rt/trellis_test/ros2like/joy_out", nullptr, nullptr), "joy_out topic");
-  const dds_entity_t pose_writer = check(dds_create_writer(p.handle(), pose_topic, qos.get(), nullptr), "pose writer");
+  const dds_entity_t joy_in =
+      check(dds_create_topic(p.handle(), &joy_desc, "rt/trellis_test/ros2like/joy_in", nullptr, nullptr),
+            "joy_in topic");
+  const dds_entity_t joy_out =
+      check(dds_create_topic(p.handle(), &joy_desc, "rt/trellis_test/ros2like/joy_out", nullptr, nullptr),
+            "joy_out topic");
+  const dds_entity_t pose_writer =
+      check(dds_create_writer(p.handle(), pose_topic, qos.get(), nullptr), "pose writer");
   const dds_entity_t joy_reader = check(dds_create_reader(p.handle(), joy_in, qos.get(), nullptr), "joy reader");
   const dds_entity_t joy_writer = check(dds_create_writer(p.handle(), joy_out, qos.get(), nullptr), "joy writer");
 
@@ -104,11 +107,16 @@ int main(int argc, char** argv) {
   double seconds = 30;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--mode") mode = v;
-    else if (k == "--domain") domain_id = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--tag") tag = v;
-    else if (k == "--net") net = v;
-    else if (k == "--seconds") seconds = std::stod(v);
+    if (k == "--mode")
+      mode = v;
+    else if (k == "--domain")
+      domain_id = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--tag")
+      tag = v;
+    else if (k == "--net")
+      net = v;
+    else if (k == "--seconds")
+      seconds = std::stod(v);
     else {
       std::cerr << "trellis_dds_peer: unknown option " << k << "\n";
       return 2;
@@ -121,8 +129,9 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   const Net n = net == "multicast" ? Net::LoopbackMulticast : net == "network-lo" ? Net::NetworkLo : Net::Loopback;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
   try {
     const Domain domain(domain_id, test_config(n, tag));
     const Participant participant(domain);

@@ -2,8 +2,6 @@
 // of types, loopback domains with their own id and discovery tag, a child-process owner, and a per-test alarm.
 #pragma once
 
-#include "io/dds/dds.h"
-
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -19,6 +17,8 @@
 #include <tuple>
 #include <vector>
 
+#include "io/dds/dds.h"
+
 namespace trellis::dds::test {
 
 using namespace std::chrono_literals;
@@ -27,9 +27,9 @@ namespace m = trellis::dds::msg;
 // ---- every message type ----------------------------------------------------------------------------------------
 
 using AllTypes = std::tuple<m::Time, m::Duration, m::Header, m::Vector3, m::Point, m::Quaternion, m::Pose,
-                            m::PoseStamped, m::PoseWithCovariance, m::Twist, m::TwistStamped, m::TwistWithCovariance,
-                            m::Odometry, m::Joy, m::Imu, m::NavSatStatus, m::NavSatFix, m::Obstacle,
-                            m::ObstacleArray, m::SharedControlTelemetry, m::ForceFeedbackTarget>;
+                            m::PoseStamped, m::PoseWithCovariance, m::Twist, m::TwistStamped,
+                            m::TwistWithCovariance, m::Odometry, m::Joy, m::Imu, m::NavSatStatus, m::NavSatFix,
+                            m::Obstacle, m::ObstacleArray, m::SharedControlTelemetry, m::ForceFeedbackTarget>;
 
 template <class Tuple, class F, size_t... I>
 void for_each_type_impl(F&& f, std::index_sequence<I...>) {
@@ -53,21 +53,58 @@ template <size_t N>
 void fill(double (&a)[N], int s) {
   for (size_t i = 0; i < N; ++i) a[i] = s + 0.01 * static_cast<double>(i);
 }
-inline void fill(m::Time& t, int s) { t.sec = 1700000000 + s; t.nanosec = 123456u + static_cast<uint32_t>(s); }
-inline void fill(m::Duration& t, int s) { t.sec = -3 - s; t.nanosec = 999u + static_cast<uint32_t>(s); }
+inline void fill(m::Time& t, int s) {
+  t.sec = 1700000000 + s;
+  t.nanosec = 123456u + static_cast<uint32_t>(s);
+}
+inline void fill(m::Duration& t, int s) {
+  t.sec = -3 - s;
+  t.nanosec = 999u + static_cast<uint32_t>(s);
+}
 inline void fill(m::Header& h, int s) {
   fill(h.stamp, s);
   std::snprintf(h.frame_id, sizeof h.frame_id, "frame_%d", s);
 }
-inline void fill(m::Vector3& v, int s) { v.x = s + 0.125; v.y = -s - 0.25; v.z = 3.5 * s; }
-inline void fill(m::Point& v, int s) { v.x = s + 1.5; v.y = s + 2.5; v.z = s - 3.5; }
-inline void fill(m::Quaternion& q, int s) { q.x = 0.1 * s; q.y = 0.2; q.z = -0.3; q.w = 0.9; }
-inline void fill(m::Pose& p, int s) { fill(p.position, s); fill(p.orientation, s + 1); }
-inline void fill(m::PoseStamped& p, int s) { fill(p.header, s); fill(p.pose, s + 2); }
-inline void fill(m::PoseWithCovariance& p, int s) { fill(p.pose, s); fill(p.covariance, s + 3); }
-inline void fill(m::Twist& t, int s) { fill(t.linear, s); fill(t.angular, s + 7); }
-inline void fill(m::TwistStamped& t, int s) { fill(t.header, s); fill(t.twist, s + 1); }
-inline void fill(m::TwistWithCovariance& t, int s) { fill(t.twist, s); fill(t.covariance, s + 5); }
+inline void fill(m::Vector3& v, int s) {
+  v.x = s + 0.125;
+  v.y = -s - 0.25;
+  v.z = 3.5 * s;
+}
+inline void fill(m::Point& v, int s) {
+  v.x = s + 1.5;
+  v.y = s + 2.5;
+  v.z = s - 3.5;
+}
+inline void fill(m::Quaternion& q, int s) {
+  q.x = 0.1 * s;
+  q.y = 0.2;
+  q.z = -0.3;
+  q.w = 0.9;
+}
+inline void fill(m::Pose& p, int s) {
+  fill(p.position, s);
+  fill(p.orientation, s + 1);
+}
+inline void fill(m::PoseStamped& p, int s) {
+  fill(p.header, s);
+  fill(p.pose, s + 2);
+}
+inline void fill(m::PoseWithCovariance& p, int s) {
+  fill(p.pose, s);
+  fill(p.covariance, s + 3);
+}
+inline void fill(m::Twist& t, int s) {
+  fill(t.linear, s);
+  fill(t.angular, s + 7);
+}
+inline void fill(m::TwistStamped& t, int s) {
+  fill(t.header, s);
+  fill(t.twist, s + 1);
+}
+inline void fill(m::TwistWithCovariance& t, int s) {
+  fill(t.twist, s);
+  fill(t.covariance, s + 5);
+}
 inline void fill(m::Odometry& o, int s) {
   fill(o.header, s);
   std::snprintf(o.child_frame_id, sizeof o.child_frame_id, "base_link_%d", s);
@@ -80,7 +117,8 @@ inline void fill(m::Joy& j, int s) {
   seq_resize(j.axes, na);
   seq_resize(j.buttons, nb);
   for (uint32_t i = 0; i < na; ++i) j.axes._buffer[i] = 0.25f * static_cast<float>(i) - 0.5f + 0.001f * s;
-  for (uint32_t i = 0; i < nb; ++i) j.buttons._buffer[i] = static_cast<int32_t>((i + static_cast<uint32_t>(s)) % 2);
+  for (uint32_t i = 0; i < nb; ++i)
+    j.buttons._buffer[i] = static_cast<int32_t>((i + static_cast<uint32_t>(s)) % 2);
 }
 inline void fill(m::Imu& u, int s) {
   fill(u.header, s);
@@ -91,7 +129,10 @@ inline void fill(m::Imu& u, int s) {
   fill(u.linear_acceleration, s + 3);
   fill(u.linear_acceleration_covariance, s + 4);
 }
-inline void fill(m::NavSatStatus& n, int s) { n.status = static_cast<int8_t>(s % 4 - 1); n.service = 1u | 8u; }
+inline void fill(m::NavSatStatus& n, int s) {
+  n.status = static_cast<int8_t>(s % 4 - 1);
+  n.service = 1u | 8u;
+}
 inline void fill(m::NavSatFix& n, int s) {
   fill(n.header, s);
   fill(n.status, s);
@@ -119,17 +160,35 @@ inline void fill(m::SharedControlTelemetry& t, int s) {
   fill(t.header, s);
   t.tick = 1000000ull + static_cast<uint64_t>(s);
   t.mode = m::telemetry::kModeShared;
-  t.error_x_b = 0.1 * s; t.error_y_b = -0.2; t.error_psi_b = 0.03;
-  t.lambda = 0.8; t.lyapunov_v = 1.25; t.h = 12.5 + s; t.epsilon = 0.95;
-  t.intent_weight_x = 0.5; t.intent_weight_psi = 0.25;
-  t.cbf_active = (s % 2) == 1; t.cbf_b = 0.4; t.cbf_i = 0.6; t.cbf_j = 0.5;
-  t.u_auto = 0.7; t.r_auto = -0.1; t.u_cmd = 0.6; t.r_cmd = -0.05;
+  t.error_x_b = 0.1 * s;
+  t.error_y_b = -0.2;
+  t.error_psi_b = 0.03;
+  t.lambda = 0.8;
+  t.lyapunov_v = 1.25;
+  t.h = 12.5 + s;
+  t.epsilon = 0.95;
+  t.intent_weight_x = 0.5;
+  t.intent_weight_psi = 0.25;
+  t.cbf_active = (s % 2) == 1;
+  t.cbf_b = 0.4;
+  t.cbf_i = 0.6;
+  t.cbf_j = 0.5;
+  t.u_auto = 0.7;
+  t.r_auto = -0.1;
+  t.u_cmd = 0.6;
+  t.r_cmd = -0.05;
   t.watchdog_flags = m::telemetry::kJoyStale | m::telemetry::kHumanReleased;
-  t.overrun_count = 3; t.rejected_count = 7; t.tick_compute_time = 1.5e-5;
+  t.overrun_count = 3;
+  t.rejected_count = 7;
+  t.tick_compute_time = 1.5e-5;
 }
 inline void fill(m::ForceFeedbackTarget& f, int s) {
   fill(f.header, s);
-  f.pitch = 0.45; f.roll = -0.05 * s; f.pitch_stiffness = 1000; f.roll_stiffness = 1000; f.enabled = true;
+  f.pitch = 0.45;
+  f.roll = -0.05 * s;
+  f.pitch_stiffness = 1000;
+  f.roll_stiffness = 1000;
+  f.enabled = true;
 }
 
 // ---- compare ---------------------------------------------------------------------------------------------------
@@ -173,7 +232,8 @@ inline bool operator==(const geometry_msgs_msg_dds__Quaternion_& a, const geomet
 inline bool operator==(const geometry_msgs_msg_dds__Pose_& a, const geometry_msgs_msg_dds__Pose_& b) {
   return a.position == b.position && a.orientation == b.orientation;
 }
-inline bool operator==(const geometry_msgs_msg_dds__PoseStamped_& a, const geometry_msgs_msg_dds__PoseStamped_& b) {
+inline bool operator==(const geometry_msgs_msg_dds__PoseStamped_& a,
+                       const geometry_msgs_msg_dds__PoseStamped_& b) {
   return a.header == b.header && a.pose == b.pose;
 }
 inline bool operator==(const geometry_msgs_msg_dds__PoseWithCovariance_& a,
@@ -218,7 +278,8 @@ inline bool operator==(const sensor_msgs_msg_dds__NavSatFix_& a, const sensor_ms
 inline bool operator==(const trellis_msgs_msg_dds__Obstacle_& a, const trellis_msgs_msg_dds__Obstacle_& b) {
   return a.id == b.id && a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.radius == b.radius;
 }
-inline bool operator==(const trellis_msgs_msg_dds__ObstacleArray_& a, const trellis_msgs_msg_dds__ObstacleArray_& b) {
+inline bool operator==(const trellis_msgs_msg_dds__ObstacleArray_& a,
+                       const trellis_msgs_msg_dds__ObstacleArray_& b) {
   return a.header == b.header && trellis::dds::test::same_seq(a.obstacles, b.obstacles);
 }
 inline bool operator==(const trellis_msgs_msg_dds__SharedControlTelemetry_& a,
@@ -234,8 +295,8 @@ inline bool operator==(const trellis_msgs_msg_dds__SharedControlTelemetry_& a,
 }
 inline bool operator==(const trellis_msgs_msg_dds__ForceFeedbackTarget_& a,
                        const trellis_msgs_msg_dds__ForceFeedbackTarget_& b) {
-  return a.header == b.header && a.pitch == b.pitch && a.roll == b.roll && a.pitch_stiffness == b.pitch_stiffness &&
-         a.roll_stiffness == b.roll_stiffness && a.enabled == b.enabled;
+  return a.header == b.header && a.pitch == b.pitch && a.roll == b.roll &&
+         a.pitch_stiffness == b.pitch_stiffness && a.roll_stiffness == b.roll_stiffness && a.enabled == b.enabled;
 }
 
 namespace trellis::dds::test {
@@ -247,8 +308,10 @@ enum class Net { Loopback, LoopbackMulticast, NetworkLo };
 
 inline std::string test_config(Net net, const std::string& tag) {
   switch (net) {
-    case Net::Loopback: return loopback_config({.discovery_tag = tag});
-    case Net::LoopbackMulticast: return loopback_config({.discovery_tag = tag, .multicast = true});
+    case Net::Loopback:
+      return loopback_config({.discovery_tag = tag});
+    case Net::LoopbackMulticast:
+      return loopback_config({.discovery_tag = tag, .multicast = true});
     case Net::NetworkLo:
       // The robot's code path (network_config), pointed at the loopback interface.
       return network_config({.interface = "lo", .multicast = false, .peers = {"127.0.0.1"}, .discovery_tag = tag});
@@ -257,9 +320,12 @@ inline std::string test_config(Net net, const std::string& tag) {
 }
 inline const char* net_name(Net net) {
   switch (net) {
-    case Net::Loopback: return "loopback";
-    case Net::LoopbackMulticast: return "multicast";
-    case Net::NetworkLo: return "network-lo";
+    case Net::Loopback:
+      return "loopback";
+    case Net::LoopbackMulticast:
+      return "multicast";
+    case Net::NetworkLo:
+      return "network-lo";
   }
   return "?";
 }

@@ -1,10 +1,10 @@
 // In-process tests of the transport: two participants of one process on one loopback domain.
-#include "tests/dds/test_support.h"
-
 #include <dds/ddsc/dds_opcodes.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include <algorithm>
+
+#include "tests/dds/test_support.h"
 
 namespace trellis::dds::test {
 namespace {
@@ -30,8 +30,10 @@ TYPED_TEST_SUITE(DdsRoundTrip, TestTypes);
 
 template <class T, class Tuple, size_t I = 0>
 constexpr uint32_t type_index() {
-  if constexpr (std::is_same_v<T, std::tuple_element_t<I, Tuple>>) return I;
-  else return type_index<T, Tuple, I + 1>();
+  if constexpr (std::is_same_v<T, std::tuple_element_t<I, Tuple>>)
+    return I;
+  else
+    return type_index<T, Tuple, I + 1>();
 }
 
 TYPED_TEST(DdsRoundTrip, BetweenTwoParticipantsOfOneProcess) {

@@ -14,9 +14,6 @@
 // --wait spin: each side polls take_latest() without sleeping (needs a free core per side).
 // --period-us P: one ping every P microseconds (absolute schedule, like a control tick) instead of back to back.
 // Loopback only; a discovery tag unique to the run isolates it from anything else on the domain id.
-#include "io/dds/dds.h"
-#include "io/dds/testing/alloc_counter.h"
-
 #include <dds/version.h>
 #include <signal.h>
 #include <spawn.h>
@@ -32,6 +29,9 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "io/dds/dds.h"
+#include "io/dds/testing/alloc_counter.h"
 
 extern char** environ;
 
@@ -145,7 +145,9 @@ int run_pong(const Options& o) {
     }
     ++answered;
   }
-  std::fprintf(stderr, "[pong] answered %lld; after warm-up: take_latest %llu allocs / %llu frees, write %llu allocs / %llu frees\n",
+  std::fprintf(stderr,
+               "[pong] answered %lld; after warm-up: take_latest %llu allocs / %llu frees, write %llu allocs / "
+               "%llu frees\n",
                (long long)answered, (unsigned long long)take_allocs.allocations,
                (unsigned long long)take_allocs.frees, (unsigned long long)write_allocs.allocations,
                (unsigned long long)write_allocs.frees);
@@ -156,7 +158,8 @@ int run_pong(const Options& o) {
 
 void make_ping(msg::Joy& j, int64_t seq, int64_t t0, const Options& o) {
   if (j.axes._length != static_cast<uint32_t>(o.axes)) seq_resize(j.axes, static_cast<uint32_t>(o.axes));
-  if (j.buttons._length != static_cast<uint32_t>(o.buttons)) seq_resize(j.buttons, static_cast<uint32_t>(o.buttons));
+  if (j.buttons._length != static_cast<uint32_t>(o.buttons))
+    seq_resize(j.buttons, static_cast<uint32_t>(o.buttons));
   j.header.stamp = to_ros_time(t0);
   set_frame_id(j.header, "operator_stick");
   j.axes._buffer[0] = 0.5f;   // pitch
@@ -175,13 +178,19 @@ struct Stats {
 Stats stats_of(std::vector<int64_t> v) {
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    const size_t i = static_cast<size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
+    const size_t i = static_cast<size_t>(
+        std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
     return static_cast<double>(v[i]) / 1000.0;
   };
   double sum = 0;
   for (auto x : v) sum += static_cast<double>(x);
-  return {at(0.5), at(0.9), at(0.99), at(0.999), static_cast<double>(v.back()) / 1000.0,
-          sum / static_cast<double>(v.size()) / 1000.0, static_cast<double>(v.front()) / 1000.0};
+  return {at(0.5),
+          at(0.9),
+          at(0.99),
+          at(0.999),
+          static_cast<double>(v.back()) / 1000.0,
+          sum / static_cast<double>(v.size()) / 1000.0,
+          static_cast<double>(v.front()) / 1000.0};
 }
 void print_row(const char* name, const Stats& s) {
   std::printf("  %-26s %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f\n", name, s.min, s.median, s.mean, s.p90, s.p99,
@@ -199,9 +208,23 @@ std::string cpu_model() {
 template <class Out>
 int run_ping(const Options& o, const char* self) {
   // The pong side: this executable again.
-  std::vector<std::string> args = {self, "--role", "pong", "--tag", o.tag, "--out", o.out, "--wait", o.wait,
-                                   "--qos", o.qos, "--net", o.net, "--domain", std::to_string(o.domain),
-                                   "--warmup", std::to_string(o.warmup)};
+  std::vector<std::string> args = {self,
+                                   "--role",
+                                   "pong",
+                                   "--tag",
+                                   o.tag,
+                                   "--out",
+                                   o.out,
+                                   "--wait",
+                                   o.wait,
+                                   "--qos",
+                                   o.qos,
+                                   "--net",
+                                   o.net,
+                                   "--domain",
+                                   std::to_string(o.domain),
+                                   "--warmup",
+                                   std::to_string(o.warmup)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -300,13 +323,15 @@ int run_ping(const Options& o, const char* self) {
 
     utsname u{};
     uname(&u);
-    std::printf("trellis_dds_latency_bench: %s -> pong process -> geometry_msgs/Twist, loopback %s, QoS %s, "
-                "wait %s, %s\n",
-                o.out == "joy" ? ("sensor_msgs/Joy (" + std::to_string(o.axes) + " axes, " + std::to_string(o.buttons) +
-                                     " buttons)").c_str()
-                                : "geometry_msgs/Twist",
-                o.net == "multicast" ? "(multicast discovery)" : "(unicast)", o.qos.c_str(), o.wait.c_str(),
-                o.period_us > 0 ? ("one ping every " + std::to_string(o.period_us) + " us").c_str() : "back to back");
+    std::printf(
+        "trellis_dds_latency_bench: %s -> pong process -> geometry_msgs/Twist, loopback %s, QoS %s, "
+        "wait %s, %s\n",
+        o.out == "joy"
+            ? ("sensor_msgs/Joy (" + std::to_string(o.axes) + " axes, " + std::to_string(o.buttons) + " buttons)")
+                  .c_str()
+            : "geometry_msgs/Twist",
+        o.net == "multicast" ? "(multicast discovery)" : "(unicast)", o.qos.c_str(), o.wait.c_str(),
+        o.period_us > 0 ? ("one ping every " + std::to_string(o.period_us) + " us").c_str() : "back to back");
     std::printf("machine: %s, %u CPUs, Linux %s; Cyclone DDS %s\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), u.release, DDS_VERSION);
     std::printf("samples: %zu measured after %d warm-up, %d lost\n", rtt.size(), o.warmup, lost);
@@ -320,10 +345,11 @@ int run_ping(const Options& o, const char* self) {
       print_row("one way, pong -> ping", stats_of(one_way_back));
       print_row("write() call", stats_of(write_call));
       print_row("take_latest() call (hit)", stats_of(take_call));
-      std::printf("allocations after warm-up (ping thread): write %llu allocs / %llu frees, take_latest %llu allocs / "
-                  "%llu frees, over %zu round trips\n",
-                  (unsigned long long)write_allocs.allocations, (unsigned long long)write_allocs.frees,
-                  (unsigned long long)take_allocs.allocations, (unsigned long long)take_allocs.frees, rtt.size());
+      std::printf(
+          "allocations after warm-up (ping thread): write %llu allocs / %llu frees, take_latest %llu allocs / "
+          "%llu frees, over %zu round trips\n",
+          (unsigned long long)write_allocs.allocations, (unsigned long long)write_allocs.frees,
+          (unsigned long long)take_allocs.allocations, (unsigned long long)take_allocs.frees, rtt.size());
     }
     std::fflush(stdout);
   }
@@ -344,25 +370,38 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--role") o.role = v;
-    else if (k == "--tag") o.tag = v;
-    else if (k == "--out") o.out = v;
-    else if (k == "--wait") o.wait = v;
-    else if (k == "--qos") o.qos = v;
-    else if (k == "--net") o.net = v;
-    else if (k == "--domain") o.domain = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--samples") o.samples = std::stoi(v);
-    else if (k == "--warmup") o.warmup = std::stoi(v);
-    else if (k == "--period-us") o.period_us = std::stoi(v);
-    else if (k == "--axes") o.axes = std::stoi(v);
-    else if (k == "--buttons") o.buttons = std::stoi(v);
+    if (k == "--role")
+      o.role = v;
+    else if (k == "--tag")
+      o.tag = v;
+    else if (k == "--out")
+      o.out = v;
+    else if (k == "--wait")
+      o.wait = v;
+    else if (k == "--qos")
+      o.qos = v;
+    else if (k == "--net")
+      o.net = v;
+    else if (k == "--domain")
+      o.domain = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--samples")
+      o.samples = std::stoi(v);
+    else if (k == "--warmup")
+      o.warmup = std::stoi(v);
+    else if (k == "--period-us")
+      o.period_us = std::stoi(v);
+    else if (k == "--axes")
+      o.axes = std::stoi(v);
+    else if (k == "--buttons")
+      o.buttons = std::stoi(v);
     else {
       std::fprintf(stderr, "unknown option %s (see the header of dds_latency_bench.cpp)\n", k.c_str());
       return 2;
     }
   }
   if ((o.out != "joy" && o.out != "twist") || (o.wait != "waitset" && o.wait != "spin") ||
-      (o.net != "loopback" && o.net != "multicast") || o.samples < 1 || o.warmup < 0 || o.axes < 2 || o.buttons < 1) {
+      (o.net != "loopback" && o.net != "multicast") || o.samples < 1 || o.warmup < 0 || o.axes < 2 ||
+      o.buttons < 1) {
     std::fprintf(stderr, "bad option value\n");
     return 2;
   }
