@@ -72,6 +72,7 @@ struct CompiledGraph {
   std::string name;
   Rational base_period;
   Rational duration;
+  bool runs_forever = false;    // clock.duration: forever (deployment): final_tick is the largest tick index
   std::int64_t final_tick = 0;  // ticks 0..final_tick are computed
   SolverSettings solver;
   std::uint64_t seed = 1;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <queue>
@@ -129,7 +130,8 @@ void Compiler::settings() {
     base_period_loc_ = it->second.loc;
   }
   if (auto it = spec_.clock.find("duration"); it != spec_.clock.end()) {
-    if (auto d = rational_setting(it->second, "clock.duration", false)) g_->duration = *d;
+    if (it->second.node.IsScalar() && it->second.node.Scalar() == "forever") g_->runs_forever = true;
+    else if (auto d = rational_setting(it->second, "clock.duration", false)) g_->duration = *d;
   } else {
     sink_.error(graph_loc, "the graph has no clock.duration (seconds of simulated time); add 'clock: {duration: 60}'");
   }
@@ -657,7 +659,8 @@ void Compiler::resolve_sample_times() {
     }
     cb.rate = static_cast<int>(it - g_->rates.begin());
   }
-  if (auto ticks = g_->duration / *base; true) g_->final_tick = ticks.num / ticks.den;
+  const Rational ticks = g_->duration / *base;
+  g_->final_tick = g_->runs_forever ? std::numeric_limits<std::int64_t>::max() - 1 : ticks.num / ticks.den;
   if (log_period_setting_) {
     const auto every = exact_quotient(*log_period_setting_, *base);
     if (!every) sink_.error(log_period_loc_, "log.period must be a whole multiple of the base period " + base->to_string() + " s");

@@ -53,6 +53,7 @@ class Loader {
     std::error_code ec;
     const fs::path canonical = fs::weakly_canonical(file, ec);
     include_stack_.push_back(ec ? file : canonical.string());
+    if (root.IsMap() && root["base"]) load_base(root, file, base_dir);
     parse_unit(root, file, base_dir, "", /*top=*/true, nullptr);
     resolve_exported_refs();
   }
@@ -97,6 +98,9 @@ class Loader {
 
   void parse_unit(const YAML::Node& root, const std::string& file, const std::string& base_dir,
                   const std::string& prefix, bool top, Exports* exports);
+  void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
+  void erase_blocks(const std::string& name, bool keep_wires_to_name);
+  std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at);
   void parse_blocks(const YAML::Node& blocks, const std::string& file, const std::string& base_dir,
                     const std::string& prefix);
   void parse_include(const std::string& name, const YAML::Node& spec, const std::string& file,
@@ -126,8 +130,8 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
                                         yaml_type_name(root));
     return;
   }
-  static const std::set<std::string> top_keys = {"name", "description", "clock", "solver", "seed", "blocks",
-                                                 "wires", "log", "metrics", "plots", "inputs", "outputs"};
+  static const std::set<std::string> top_keys = {"name", "description", "base", "remove", "clock", "solver", "seed",
+                                                 "blocks", "wires", "log", "metrics", "plots", "inputs", "outputs"};
   static const std::set<std::string> sub_keys = {"name", "description", "blocks", "wires", "log", "inputs", "outputs"};
   check_keys(root, file, top ? top_keys : sub_keys, top ? "a graph" : "a subsystem file (clock, solver, seed, metrics and plots belong to the top-level graph)");
 
@@ -140,7 +144,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
     if (root["seed"]) g_.seed = ValueSpec{root["seed"], loc_of(root["seed"], file)};
   }
   if (!root["blocks"]) {
-    sink_.error(loc_of(root, file), "the graph has no 'blocks' map");
+    if (!top || !root["base"]) sink_.error(loc_of(root, file), "the graph has no 'blocks' map");
   } else {
     parse_blocks(root["blocks"], file, base_dir, prefix);
   }
@@ -149,6 +153,83 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
   if (top && root["metrics"]) parse_metrics(root["metrics"], file);
   if (top && root["plots"]) parse_plots(root["plots"], file, base_dir);
   if (exports != nullptr) parse_exports(root, file, prefix, *exports);
+}
+
+// A deployment (or variant) file names a base graph, removes some of its blocks, and adds or replaces others:
+//   base: ../exp8.yaml
+//   remove: [stick, operator]      # blocks or subsystem instances, with every wire, log entry, metric and
+//                                  # plot series that touches them
+//   blocks: {robot: {type: dds.robot_bridge, ...}}   # same name as a base block: replaces it, wires kept
+// The base's clock, solver and seed stay unless this file sets them.
+void Loader::load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  const std::string rel = text_of(root["base"], file, "the path of the base graph");
+  if (rel.empty()) return;
+  const SourceLoc at = loc_of(root["base"], file);
+  const fs::path path = fs::path(base_dir) / rel;
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  const std::string key = ec ? path.string() : canonical.string();
+  if (std::find(include_stack_.begin(), include_stack_.end(), key) != include_stack_.end()) {
+    sink_.error(at, "base cycle: '" + key + "' is already being loaded");
+    return;
+  }
+  const auto base_root = read_yaml(path.string(), at);
+  if (!base_root) return;
+  g_.files_read.push_back(key);
+  include_stack_.push_back(key);
+  if (base_root->IsMap() && (*base_root)["base"]) load_base(*base_root, path.string(), path.parent_path().string());
+  parse_unit(*base_root, path.string(), path.parent_path().string(), "", /*top=*/true, nullptr);
+  include_stack_.pop_back();
+  if (const YAML::Node remove = root["remove"]) {
+    if (!remove.IsSequence()) {
+      sink_.error(loc_of(remove, file), "'remove' lists block names of the base graph");
+      return;
+    }
+    for (const YAML::Node& n : remove) {
+      const std::string name = text_of(n, file, "a block name");
+      if (g_.find_block(name) == nullptr && !instances_.count(name)) {
+        sink_.error(loc_of(n, file), "cannot remove '" + name + "': the base graph has no block or subsystem of that name");
+        continue;
+      }
+      erase_blocks(name, /*keep_wires_to_name=*/false);
+    }
+  }
+}
+
+// Erases a block, or a subsystem instance with everything inside it. Wires, log entries, metrics and plot series
+// inside an instance always go; those naming `name` itself go too unless they are kept for a replacement.
+void Loader::erase_blocks(const std::string& name, bool keep_wires_to_name) {
+  const std::string inner = name + "/";
+  auto inside = [&](const std::string& block) { return block.rfind(inner, 0) == 0; };
+  auto gone = [&](const PortRef& r) { return inside(r.block) || (!keep_wires_to_name && r.block == name); };
+  std::erase_if(g_.blocks, [&](const BlockSpec& b) { return b.name == name || inside(b.name); });
+  for (auto it = instances_.begin(); it != instances_.end();)
+    it = it->first == name || inside(it->first) ? instances_.erase(it) : std::next(it);
+  std::erase_if(g_.wires, [&](const WireSpec& w) { return gone(w.from) || gone(w.to); });
+  std::erase_if(g_.logged, gone);
+  std::erase_if(g_.metrics, [&](const MetricSpec& m) { return gone(m.signal); });
+  for (PlotSpec& p : g_.plots) {
+    for (PanelSpec& panel : p.panels) {
+      std::erase_if(panel.series, [&](const SeriesSpec& x) { return gone(x.y) || (x.x && gone(*x.x)); });
+      std::erase_if(panel.bands, [&](const BandSpec& b) { return gone(b.signal); });
+    }
+  }
+}
+
+std::optional<YAML::Node> Loader::read_yaml(const std::string& path, const SourceLoc& referenced_at) {
+  std::ifstream in(path);
+  if (!in) {
+    sink_.error(referenced_at, "cannot read '" + path + "'");
+    return std::nullopt;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    sink_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    return std::nullopt;
+  }
 }
 
 void Loader::parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
@@ -193,6 +274,9 @@ void Loader::parse_blocks(const YAML::Node& blocks, const std::string& file, con
                                           yaml_type_name(spec));
       continue;
     }
+    // A block named like one of the base graph's replaces it (and its wires stay); see load_base().
+    if (prefix.empty() && (g_.find_block(name) != nullptr || instances_.count(name)))
+      erase_blocks(name, /*keep_wires_to_name=*/true);
     if (spec["include"]) {
       parse_include(name, spec, file, base_dir, prefix);
       continue;

@@ -24,6 +24,10 @@ double percentile(std::vector<std::int64_t>& values, double p) {
 RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir) {
   namespace fs = std::filesystem;
   using Clock = std::chrono::steady_clock;
+  if (graph.runs_forever) {
+    throw RunError("clock.duration is 'forever', which only a deployment runs (trellis deploy); for a simulation "
+                   "give a duration, e.g. --set clock.duration=60");
+  }
   fs::create_directories(output_dir);
   {
     std::ofstream resolved(fs::path(output_dir) / "graph.yaml");

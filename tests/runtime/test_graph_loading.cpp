@@ -8,6 +8,7 @@
 
 #include "runtime/compiled_graph.h"
 #include "runtime/graph_writer.h"
+#include "runtime/run.h"
 #include "runtime/simulator.h"
 
 namespace trellis {
@@ -124,6 +125,46 @@ TEST(ResolvedGraph, RunsAgainWithTheSameResult) {
   EXPECT_EQ(again->blocks.size(), g->blocks.size());
   EXPECT_EQ(resolved_graph_yaml(*again).substr(resolved_graph_yaml(*again).find("name:")),
             resolved.substr(resolved.find("name:")));
+}
+
+}  // namespace
+}  // namespace trellis
+
+namespace trellis {
+namespace {
+
+TEST(BaseGraphs, AVariantRemovesReplacesAndAddsBlocks) {
+  auto g = compile_graph(load_graph("tests/runtime/graphs/variant_of_subsystem_graph.yaml"));
+  EXPECT_EQ(g->name, "variant");
+  EXPECT_LT(g->find_block("second/twice"), 0);  // removed with its wires and log entries
+  EXPECT_EQ(g->final_tick, 200);                 // the variant's clock.duration, the base's base period
+  Simulator sim(*g);
+  sim.initialize();
+  sim.step();
+  std::string why;
+  // The replaced constant [10, 20] still feeds the first scaler (k = 2), whose output the added gain halves.
+  EXPECT_DOUBLE_EQ(g->signals[g->resolve_output(*parse_port_ref("halve.y", {}, why)).first + 1], 20.0);
+  std::vector<std::string> columns;
+  for (const auto& c : g->log_columns) columns.push_back(c.name);
+  EXPECT_EQ(columns, (std::vector<std::string>{"first/twice.y[0]", "first/twice.y[1]", "halve.y[0]", "halve.y[1]"}));
+}
+
+TEST(BaseGraphs, RemovingAnUnknownBlockIsAnError) {
+  try {
+    load_graph_text("base: with_subsystem.yaml\nremove: [third]\n", "inline.yaml", "tests/runtime/graphs");
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_EQ(e.diagnostics().at(0).where.str(), "inline.yaml:2:10");
+    EXPECT_NE(std::string(e.what()).find("cannot remove 'third'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BaseGraphs, ForeverIsForDeploymentOnly) {
+  LoadOptions o;
+  o.sets = {"clock.duration=forever"};
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml", o));
+  EXPECT_TRUE(g->runs_forever);
+  EXPECT_THROW(run_simulation(*g, (std::filesystem::temp_directory_path() / "trellis_forever").string()), RunError);
 }
 
 }  // namespace
