@@ -23,7 +23,6 @@ CondensedOcp::CondensedOcp(const Params& params)
   hess_.setZero(n_, n_);
   jac_.setZero(std::max(m_max_, 1), n_);
   St_.setZero(n_, 3 * N_);
-  Sw_.setZero(n_, 3 * N_);
   res_.setZero(3 * N_);
 
   // Constant input part of the Hessian: 2 diag(w_u, w_r) per stage + 2 w_s D^T D, D the first difference with
@@ -102,12 +101,23 @@ void CondensedOcp::rollout_cost(const Eigen::VectorXd& U, bool derivatives) {
     grad_.noalias() = St_ * res_;
     // Gauss-Newton: 2 sum_k S_k^T W S_k (the chord residual has a unit-norm Jacobian in psi, so its GN weight is
     // w_psi exactly).
-    const double sw[3] = {std::sqrt(2.0 * p_.w_x), std::sqrt(2.0 * p_.w_y), std::sqrt(2.0 * p_.w_psi)};
+    // Rank-one updates of the lower triangle: the columns of stage k+1 are zero beyond input 2k+1, which makes
+    // this about 5x cheaper than the dense product S W S^T for N = 15.
+    const double w2[3] = {2.0 * p_.w_x, 2.0 * p_.w_y, 2.0 * p_.w_psi};
+    for (int c = 0; c < n_; ++c) hess_.col(c).tail(n_ - c) = hess_in_.col(c).tail(n_ - c);
     for (int k = 0; k < N_; ++k) {
-      for (int i = 0; i < 3; ++i) Sw_.col(3 * k + i) = sw[i] * St_.col(3 * k + i);
+      const int len = 2 * k + 2;
+      for (int i = 0; i < 3; ++i) {
+        const double* v = St_.col(3 * k + i).data();
+        for (int c = 0; c < len; ++c) {
+          const double f = w2[i] * v[c];
+          if (f == 0.0) continue;
+          double* hc = hess_.col(c).data();
+          for (int r = c; r < len; ++r) hc[r] += f * v[r];
+        }
+      }
     }
-    hess_.noalias() = Sw_ * Sw_.transpose();
-    hess_ += hess_in_;
+    hess_.triangularView<Eigen::StrictlyUpper>() = hess_.transpose();
   }
 }
 

@@ -89,7 +89,6 @@ class CondensedOcp {
   Eigen::MatrixXd hess_in_;  // n x n, constant input part
   Eigen::MatrixXd jac_;      // m_max x n
   Eigen::MatrixXd St_;       // n x 3N
-  Eigen::MatrixXd Sw_;       // n x 3N, columns scaled by sqrt(weight)
   Eigen::VectorXd res_;      // 3N weighted state residual derivative factors
 };
 

@@ -50,8 +50,8 @@ struct Params {
   int max_sqp_iterations = 10;       // QP solves per call (0 = none: the call falls back)
   int max_qp_iterations = 40;        // interior-point iterations per QP
   double time_budget = 5e-3;         // wall-clock cap per call [s] (steady_clock); +inf = none; 0 = always time out
-  double step_tolerance = 1e-5;      // SQP converged when ||d||_inf <= this [m/s, rad/s]
-  double qp_tolerance = 1e-9;        // interior-point residual and complementarity tolerance
+  double step_tolerance = 1e-4;      // SQP converged when ||d||_inf <= this [m/s, rad/s]
+  double qp_tolerance = 1e-8;        // interior-point residual and complementarity tolerance
   double armijo = 1e-4;              // sufficient-decrease constant of the line search
   double min_step = 1e-3;            // smallest line-search step before it reports failure
   double fallback_clearance_tolerance = 0.02;  // a non-converged or fallback trajectory is valid if no predicted

@@ -47,7 +47,8 @@ QpSolver::QpSolver(int n, int m_max) : n_(n), m_max_(m_max), llt_(n) {
                              &add_ta_, &add_la_, &add_ls_, &Da_, &Ds_, &Dt_, &q_, &pa_, &wrk_m_}) {
     v->setZero(m);
   }
-  As_.setZero(m, n);
+  At_.setZero(n, m);
+  support_.assign(static_cast<std::size_t>(m), 0);
   M_.setZero(n, n);
 }
 
@@ -69,8 +70,13 @@ void QpSolver::residuals(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, con
 bool QpSolver::factor(const Eigen::MatrixXd& H, const Eigen::Ref<const Eigen::MatrixXd>& A) {
   Dl_ = ll_.cwiseQuotient(tl_);
   Du_ = lu_.cwiseQuotient(tu_);
-  M_ = H;
-  M_.diagonal() += Dl_ + Du_;
+  (void)A;  // its rows are in At_ (contiguous, with their supports)
+  // Lower triangle of M = H + D_box + sum_i Dt_i a_i a_i^T; a_i is zero beyond support_[i] (rows of early stages
+  // touch early inputs only), which the rank-one updates exploit.
+  for (int c = 0; c < n_; ++c) {
+    M_.col(c).tail(n_ - c) = H.col(c).tail(n_ - c);
+    M_(c, c) += Dl_(c) + Du_(c);
+  }
   if (m_ > 0) {
     auto Da = Da_.head(m_);
     auto Ds = Ds_.head(m_);
@@ -78,11 +84,18 @@ bool QpSolver::factor(const Eigen::MatrixXd& H, const Eigen::Ref<const Eigen::Ma
     Da = la_.head(m_).cwiseQuotient(ta_.head(m_));
     Ds = ls_.head(m_).cwiseQuotient(s_.head(m_));
     Dt = (Da.array() * Ds.array() / (Da.array() + Ds.array())).matrix();
-    auto As = As_.topRows(m_);
-    As = Dt.cwiseSqrt().asDiagonal() * A;
-    M_.noalias() += As.transpose() * As;
+    for (int i = 0; i < m_; ++i) {
+      const int len = support_[static_cast<std::size_t>(i)];
+      const double* a = At_.col(i).data();
+      for (int c = 0; c < len; ++c) {
+        const double f = Dt(i) * a[c];
+        if (f == 0.0) continue;
+        double* mc = M_.col(c).data();
+        for (int r = c; r < len; ++r) mc[r] += f * a[r];
+      }
+    }
   }
-  llt_.compute(M_);
+  llt_.compute(M_);  // reads the lower triangle only
   return llt_.info() == Eigen::Success;
 }
 
@@ -206,6 +219,13 @@ QpStatus QpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, con
   if (m_ > m_max_ || A.cols() != n_ || b.size() != m_ || H.rows() != n_ || g.size() != n_) {
     m_ = 0;
     return QpStatus::kNumericalFailure;
+  }
+  // Rows, transposed into contiguous columns, and how many leading entries of each can be non-zero.
+  for (int i = 0; i < m_; ++i) {
+    At_.col(i) = A.row(i).transpose();
+    int len = n_;
+    while (len > 0 && At_(len - 1, i) == 0.0) --len;
+    support_[static_cast<std::size_t>(i)] = len;
   }
   const double pairs = 2.0 * n_ + 2.0 * m_;
 

@@ -8,9 +8,11 @@
 // violation) and has a unique d. Solved by a primal-dual interior-point method with Mehrotra's predictor-corrector:
 // the slacks s and all bound and inequality multipliers are eliminated, so each iteration factors one n x n matrix
 // H + D_box + A^T D A (Cholesky, Eigen::LLT), whatever m is. Workspace is allocated at construction for n and up to
-// m_max rows; solve() does not allocate.
+// m_max rows; solve() does not allocate. A^T D A is accumulated by rank-one updates of the lower triangle that
+// skip the trailing zeros of each row (a row of stage k touches the first 2k inputs only).
 
 #include <chrono>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -93,8 +95,9 @@ class QpSolver {
   Eigen::VectorXd Da_, Ds_, Dt_;    // m_max (Dt = Da Ds / (Da + Ds))
   Eigen::VectorXd q_, pa_, wrk_m_;  // m_max
   Eigen::VectorXd rhs_, wrk_n_;     // n
-  Eigen::MatrixXd As_;              // m_max x n, rows scaled by sqrt(Dt)
-  Eigen::MatrixXd M_;               // n x n
+  Eigen::MatrixXd At_;              // n x m_max: the rows of A as columns
+  std::vector<int> support_;        // m_max: row i of A is zero beyond its first support_[i] entries
+  Eigen::MatrixXd M_;               // n x n: lower triangle of H + D_box + A^T Dt A
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
