@@ -8,6 +8,7 @@
 
 #include "runtime/compiled_graph.h"
 #include "runtime/metrics.h"
+#include "runtime/realtime_executor.h"
 
 namespace trellis {
 
@@ -24,7 +25,11 @@ struct RunResult {
   MetricsReport metrics;
 };
 
-// Runs `graph` to its final tick. Throws RunError after writing metrics.json with the failure.
+// Runs `graph` to its final tick, as fast as it goes. Throws RunError after writing metrics.json with the failure.
 RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir);
+
+// Runs `graph` on the wall clock (deployment) until it ends, the duration passes, or options.stop is set; the
+// real-time statistics (latency, jitter, overruns) join metrics.json.
+RunResult run_realtime(CompiledGraph& graph, const std::string& output_dir, const RealtimeOptions& options);
 
 }  // namespace trellis

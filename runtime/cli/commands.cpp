@@ -1,5 +1,7 @@
 #include "runtime/cli/commands.h"
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +42,9 @@ std::string describe_rates(const CompiledGraph& g) {
   for (const auto& [rate, n] : counts) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + rate;
   return s;
 }
+
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested.store(true); }
 
 }  // namespace
 
@@ -142,6 +147,43 @@ int draw_command(const Options& o) {
   }
   out << dot;
   return kOk;
+}
+
+}  // namespace trellis::cli
+
+namespace trellis::cli {
+
+int deploy_command(const Options& o) {
+  int status = kOk;
+  auto graph = load(o, status);
+  if (!graph) return status;
+  const std::string dir = o.output.empty() ? "out/" + graph->name : o.output;
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  RealtimeOptions options;
+  options.priority = o.rt_priority;
+  options.cpu = o.cpu;
+  options.lock_memory = o.lock_memory;
+  options.duration_s = o.duration_s;
+  options.stop = &stop_requested;
+  try {
+    const RunResult r = run_realtime(*graph, dir, options);
+    const auto* warnings = r.metrics.find("rt_warnings");
+    if (warnings != nullptr && !std::get<std::string>(*warnings).empty())
+      std::fprintf(stderr, "trellis: warning: %s\n", std::get<std::string>(*warnings).c_str());
+    if (!o.quiet) {
+      std::printf("%s: %lld ticks on the wall clock, %lld overruns -> %s/\n", graph->name.c_str(),
+                  static_cast<long long>(r.ticks), static_cast<long long>(std::get<std::int64_t>(*r.metrics.find("rt_overruns"))),
+                  dir.c_str());
+    }
+    return kOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "trellis: deployment stopped: %s\n", e.what());
+    return kRunFailed;
+  }
 }
 
 }  // namespace trellis::cli

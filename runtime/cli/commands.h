@@ -19,11 +19,17 @@ struct Options {
   LoadOptions load;
   bool plots = true;
   bool quiet = false;
+  // deploy
+  double duration_s = -1.0;
+  int rt_priority = 0;
+  int cpu = -1;
+  bool lock_memory = false;
 };
 
 int run_command(const Options& options);
 int check_command(const Options& options);
 int blocks_command(const Options& options);
 int draw_command(const Options& options);
+int deploy_command(const Options& options);
 
 }  // namespace trellis::cli

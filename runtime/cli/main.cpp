@@ -1,6 +1,7 @@
 // The trellis command line: run, check, blocks, draw.
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,12 @@ void usage(std::FILE* to) {
       "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
       "  trellis blocks [TYPE]                          list block types, or document one\n"
       "  trellis draw GRAPH.yaml [-o FILE.dot]          the diagram as Graphviz DOT\n"
+      "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
+      "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
+      "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
+      "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
+      "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
+      "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
       "exit status: 0 ok, 1 usage, 2 invalid graph, 3 run failed\n",
       to);
 }
@@ -58,6 +65,34 @@ int main(int argc, char** argv) {
       const char* v = value("-p");
       if (!v) return kUsage;
       options.load.override_files.push_back(v);
+    } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      char* end = nullptr;
+      const double number = std::strtod(v, &end);
+      if (end == v || *end != '\0') {
+        std::fprintf(stderr, "trellis: %s takes a number, got '%s'\n", a.c_str(), v);
+        return kUsage;
+      }
+      if (a == "--duration") options.duration_s = number;
+      else if (a == "--rt-priority") options.rt_priority = static_cast<int>(number);
+      else options.cpu = static_cast<int>(number);
+    } else if (a == "--lock-memory") {
+      options.lock_memory = true;
+    } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      char* end = nullptr;
+      const double number = std::strtod(v, &end);
+      if (end == v || *end != '\0') {
+        std::fprintf(stderr, "trellis: %s takes a number, got '%s'\n", a.c_str(), v);
+        return kUsage;
+      }
+      if (a == "--duration") options.duration_s = number;
+      else if (a == "--rt-priority") options.rt_priority = static_cast<int>(number);
+      else options.cpu = static_cast<int>(number);
+    } else if (a == "--lock-memory") {
+      options.lock_memory = true;
     } else if (a == "--no-plots") {
       options.plots = false;
     } else if (a == "-q" || a == "--quiet") {
@@ -74,6 +109,8 @@ int main(int argc, char** argv) {
   if (command == "check") return check_command(options);
   if (command == "blocks") return blocks_command(options);
   if (command == "draw") return draw_command(options);
+  if (command == "deploy") return deploy_command(options);
+  if (command == "deploy") return deploy_command(options);
   std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
   usage(stderr);
   return kUsage;

@@ -1,6 +1,6 @@
 trellis_test(runtime_tests
   SOURCES test_rational.cpp test_bad_graphs.cpp test_graph_loading.cpp test_scheduler.cpp test_basic_blocks.cpp
-          test_support_blocks.cpp
+          test_support_blocks.cpp test_realtime_executor.cpp
   LIBS trellis_runtime trellis_blocks)
 
 # Replaces the global operator new to count allocations, so it is a binary of its own.

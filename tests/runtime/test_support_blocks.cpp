@@ -36,3 +36,37 @@ TRELLIS_REGISTER_BLOCK((BlockType{"test.counter", "Test block counting its sampl
 
 }  // namespace
 }  // namespace trellis
+
+#include <chrono>
+#include <thread>
+
+namespace trellis {
+
+bool sleeper_terminated = false;
+
+namespace {
+
+// Sleeps in output() at one tick, to force an executor overrun; records terminate() in a global flag.
+class SleeperBlock final : public Block {
+ public:
+  SleeperBlock(const Params& p, Declarations& d) : at_tick_(p.integer("at_tick")), ms_(p.real("sleep_ms")) {
+    y_ = d.output("ticks", 1, "ticks seen");
+  }
+  void output(const Tick& tick) override {
+    if (tick.k == at_tick_) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms_));
+    out(y_)[0] = static_cast<double>(tick.k);
+  }
+  void terminate() override { sleeper_terminated = true; }
+
+ private:
+  std::int64_t at_tick_;
+  double ms_;
+  OutputPort y_;
+};
+
+TRELLIS_REGISTER_BLOCK((BlockType{"test.sleeper", "Test block that sleeps at one tick.", "",
+                                  {param::integer("at_tick", 3, ""), param::real("sleep_ms", 30, "ms", "")},
+                                  factory_of<SleeperBlock>()}));
+
+}  // namespace
+}  // namespace trellis
