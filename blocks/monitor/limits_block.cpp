@@ -1,0 +1,47 @@
+// monitor.limits: flags where the velocity command exceeds the actuator limits.
+
+#include <cmath>
+
+#include "blocks/monitor/monitors.h"
+#include "runtime/registry.h"
+
+namespace trellis {
+namespace {
+
+class LimitsBlock final : public Block {
+ public:
+  LimitsBlock(const Params& p, Declarations& d) : u_max_(p.real("u_max")), r_max_(p.real("r_max")) {
+    u_ = d.input("u", 2, "velocity command [u (m/s), r (rad/s)]");
+    exceeded_ = d.output("exceeded", 2, "[|u| > u_max, |r| > r_max] as 1 / 0");
+    utilisation_ = d.output("utilisation", 2, "[|u| / u_max, |r| / r_max]");
+  }
+  void output(const Tick&) override {
+    const auto u = in<2>(u_);
+    out(exceeded_)[0] = laws::exceeds(u[0], u_max_) ? 1.0 : 0.0;
+    out(exceeded_)[1] = laws::exceeds(u[1], r_max_) ? 1.0 : 0.0;
+    out(utilisation_)[0] = std::abs(u[0]) / u_max_;
+    out(utilisation_)[1] = std::abs(u[1]) / r_max_;
+  }
+
+ private:
+  double u_max_, r_max_;
+  InputPort u_;
+  OutputPort exceeded_, utilisation_;
+};
+
+BlockType limits_type() {
+  return {"monitor.limits",
+          "Flags |u| > u_max and |r| > r_max of a velocity command (actuator peaks).",
+          "exceeded = [|u| > u_max, |r| > r_max] (1 or 0; NaN counts as not exceeded, utilisation shows it) and "
+          "utilisation = [|u| / u_max, |r| / r_max]. Reduce exceeded with time_nonzero (seconds over a limit) or "
+          "count_rising (how often); the peaks max_abs_u and max_abs_r come from the command itself with max_abs. "
+          "Defaults: u_max = 1 m/s (the Husky A200's top speed, Table II), r_max = 2 rad/s (full stick, Table IV).",
+          {param::real("u_max", 1.0, "m/s", "surge speed limit").in(Interval::above(0)),
+           param::real("r_max", 2.0, "rad/s", "yaw rate limit").in(Interval::above(0))},
+          factory_of<LimitsBlock>()};
+}
+
+TRELLIS_REGISTER_BLOCK(limits_type());
+
+}  // namespace
+}  // namespace trellis

@@ -1,0 +1,95 @@
+// The world blocks allocate nothing while ticks run: every block of this folder in one graph, stepped with
+// the C allocator interposed (as tests/runtime/test_allocations.cpp does for the basic blocks).
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+
+#include "runtime/compiled_graph.h"
+#include "runtime/simulator.h"
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+}
+
+namespace {
+bool counting = false;
+long allocations = 0;
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t n) {
+  if (counting) ++allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  if (counting) ++allocations;
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  if (counting) ++allocations;
+  return __libc_realloc(p, n);
+}
+void free(void* p) { __libc_free(p); }
+}
+
+namespace trellis {
+namespace {
+
+const char* kWorld = R"(
+clock: {base_period: 0.005, duration: 100}
+blocks:
+  command: {type: sources.constant, params: {value: [0.7, 0.1]}}
+  push: {type: sources.disturbance}
+  robot: {type: plant.unicycle}
+  obstacles:
+    type: sources.obstacles
+    params:
+      scene: graphs/orchards/lido_exp2a.yaml
+      paths: [[0, 0, 0], [0, 5, 0], [0, 5, 5]]
+      path_motion: [[0.5, 0.6, 1]]
+      path_end: reverse
+      windows: [[0, 10, 20]]
+      capacity: 8
+  gnss: {type: sensors.gnss, params: {latency: 0.2, outages: [[30, 31]], float_windows: [[40, 50]]}}
+  imu: {type: sensors.imu_heading, params: {outages: [[60, 60.5]]}}
+  localisation: {type: sensors.pose_assembly}
+  error: {type: monitor.tracking_error}
+  clearance: {type: monitor.obstacle_distance}
+  rows: {type: monitor.tree_rows, params: {scene: graphs/orchards/lido.yaml}}
+  peaks: {type: monitor.limits}
+wires:
+  - command.y -> robot.u, peaks.u
+  - push.d -> robot.d
+  - robot.pose -> gnss.pose, imu.pose, rows.pose
+  - gnss.position -> localisation.gnss_position
+  - gnss.stamp -> localisation.gnss_stamp
+  - gnss.valid -> localisation.gnss_valid
+  - imu.heading -> localisation.heading
+  - imu.stamp -> localisation.imu_stamp
+  - imu.valid -> localisation.imu_valid
+  - robot.pose[0:2] -> error.position, clearance.position
+  - localisation.pose[0:2] -> error.reference
+  - obstacles.obstacles -> clearance.obstacles
+)";
+
+TEST(WorldAllocations, TwentyThousandTicksOfEveryWorldBlockAllocateNothing) {
+  auto graph = compile_graph(load_graph_text(kWorld, "inline.yaml", "."));
+  Simulator sim(*graph);
+  sim.initialize();
+  ASSERT_TRUE(sim.step());
+  allocations = 0;
+  counting = true;
+  int ticks = 0;
+  for (; ticks < 19999 && sim.step(); ++ticks) {
+  }
+  counting = false;
+  EXPECT_EQ(ticks, 19999);
+  EXPECT_EQ(allocations, 0);
+}
+
+}  // namespace
+}  // namespace trellis
