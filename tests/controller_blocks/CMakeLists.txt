@@ -1,0 +1,4 @@
+# The paper's controller blocks through BlockHarness, and closed-loop graph tests of the controller subsystems
+# (graphs/subsystems/) with the unicycle plant, the stick model and the scripted operator.
+trellis_test(controller_block_tests SOURCES test_controller_blocks.cpp LIBS trellis_runtime trellis_blocks)
+trellis_test(controller_graph_tests SOURCES test_controller_graphs.cpp LIBS trellis_runtime trellis_blocks)
