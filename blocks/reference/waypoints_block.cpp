@@ -1,5 +1,5 @@
 // reference.waypoints: the desired trajectory through 2-D waypoints, Eq. (4), Sec. IV-D (docs/paper.md D15),
-// parametrised by the time parameter h of Eq. (42); the feed-forward is scaled by dh/dt (docs/paper.md D14, D17).
+// parametrised by the time parameter h of Eq. (42); the feed-forward is scaled by dh/dt (docs/paper.md D14, D18).
 
 #include <cmath>
 #include <optional>
@@ -107,7 +107,7 @@ BlockType waypoints_type() {
           "arc length s = u_d h. Outputs pose_d = [x_d, y_d, psi_d] with psi_d the tangent heading, and the "
           "feed-forward rates [u_d, r_d] = [u_d, u_d kappa] * dh/dt: the reference moves in controller time at "
           "dx_d/dt = (dh/dt) dx_d/dh, and the tracking laws (6), (18) need that true velocity (docs/paper.md D14, "
-          "D17). Wire reference.time_scale's epsilon into 'rate'; unconnected, dh/dt = 1. Before h = 0 and beyond "
+          "D18). Wire reference.time_scale's epsilon into 'rate'; unconnected, dh/dt = 1. Before h = 0 and beyond "
           "the last waypoint the reference holds the end point with zero feed-forward (finished = 1 at the end). "
           "A non-finite h holds the last output with zero feed-forward; a non-finite rate counts as 0.",
           std::move(params), factory_of<WaypointsBlock>()};

@@ -465,6 +465,10 @@ TEST(HmiJoystickMap, PassesTheLawThroughAndClamps) {
   EXPECT_DOUBLE_EQ(b.output("mapped")[0], 0.5);
   EXPECT_DOUBLE_EQ(b.output("mapped")[1], -1.0);
   EXPECT_EQ(b.output("saturated")[0], 1.0);
+  b.set_input("u_a", {kNaN, 0.5});
+  b.step(0.0);  // no crash; NaN passes
+  EXPECT_TRUE(std::isnan(b.output("mapped")[0]));
+  EXPECT_DOUBLE_EQ(b.output("mapped")[1], 0.25);
   EXPECT_CONTAINS(error_of("hmi.joystick_map", "{k_jx: 0}"),
                   "parameter 'k_jx' = 0 is out of range: expected a real number in (0, inf) [m/s]");
 }
