@@ -8,7 +8,7 @@
 name: shared_control_line
 description: Shared control on a straight line with an operator stop and an obstacle dead ahead.
 clock: {base_period: 0.01, duration: 75}
-solver: {type: cvode, method: bdf}
+solver: {type: cvode, method: adams}
 blocks:
   robot:
     type: plant.unicycle

@@ -95,7 +95,7 @@ wires:
 // Fig. 3 closed: plant, stick and scripted operator around the shared controller.
 const char* kShared = R"(
 clock: {base_period: 0.01, duration: 60}
-solver: {type: cvode, method: bdf}
+solver: {type: cvode, method: adams}
 blocks:
   robot: {type: plant.unicycle, params: {initial_pose: [0, 0, 0]}}
   stick: {type: hmi.stick}
