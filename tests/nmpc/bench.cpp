@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <time.h>
@@ -66,6 +67,8 @@ void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& ob
   Eigen::Vector3d x(0.0, 0.0, 0.0);
   Eigen::Vector2d u(0.0, 0.0);
   std::vector<Tick> ticks;
+  double max_multiplier = 0.0, worst_soft = 0.0, min_clear_between = 1e9;
+  int max_rows = 0, soft_optima = 0;
   double err2 = 0.0, err_max = 0.0, min_clear = 1e9, peak_u = 0.0, peak_r = 0.0, err_straight_max = 0.0;
   const int steps = static_cast<int>(((duration > 0.0 ? duration : path.duration() + 2.0)) / p.sample_time);
   for (int tick = 0; tick < steps; ++tick) {
@@ -74,11 +77,26 @@ void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& ob
     const double c0 = thread_cpu_seconds();
     const Result r = solver.solve(pb);
     const double cpu = thread_cpu_seconds() - c0;
+    max_rows = std::max(max_rows, r.num_constraints);
+    if (r.status == Status::kSolved && r.fallback == Fallback::kNone && r.num_constraints > 0) {
+      if (r.max_violation <= 1e-6) {
+        max_multiplier = std::max(max_multiplier, solver.qp().lambda_rows().maxCoeff());
+      } else {
+        ++soft_optima;
+        worst_soft = std::max(worst_soft, r.max_violation);
+      }
+    }
     ticks.push_back({r.solve_time * 1e6, cpu * 1e6, r.sqp_iterations, r.qp_iterations, r.num_constraints, r.status,
                      r.fallback});
     u = r.u0;
     peak_u = std::max(peak_u, std::abs(u(0)));
     peak_r = std::max(peak_r, std::abs(u(1)));
+    if (!obstacles.empty()) {  // clearance between the ticks, on a 10 ms grid
+      for (int i = 1; i < 10; ++i) {
+        const double ti = 0.1 * i * p.sample_time;
+        min_clear_between = std::min(min_clear_between, sim::clearance(sim::plant_step(x, u, ti), obstacles, t + ti));
+      }
+    }
     x = sim::plant_step(x, u, p.sample_time);
     const double tn = t + p.sample_time;
     const sim::RefPoint ref = path.at(tn);
@@ -121,6 +139,11 @@ void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& ob
   }
   std::printf("  SQP iterations mean %.2f max %d;  QP (IPM) iterations per call mean %.1f max %d\n",
               sqp_sum / static_cast<double>(ticks.size()), sqp_max, qp_sum / static_cast<double>(ticks.size()), qp_max);
+  if (!obstacles.empty()) {
+    std::printf("  obstacle rows max %d; largest obstacle multiplier at a converged, feasible solve %.1f (penalty "
+                "%.0f); converged solves with a clearance deficit left %d (worst %.3f m)\n",
+                max_rows, max_multiplier, p.obstacle_penalty, soft_optima, worst_soft);
+  }
   std::printf("  statuses:");
   for (const auto& [s, n] : statuses) std::printf(" %s %d", s.c_str(), n);
   std::printf(";  fallbacks %d (counters: shifted %lld, stop %lld)\n", fallbacks, solver.counters().fallbacks_shifted,
@@ -128,8 +151,43 @@ void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& ob
   std::printf("  tracking: RMS %.3f m, max %.3f m (max on straights after 10 s: %.3f m); peak |u| %.3f m/s, "
               "|r| %.3f rad/s", std::sqrt(err2 / static_cast<double>(ticks.size())), err_max, err_straight_max,
               peak_u, peak_r);
-  if (!obstacles.empty()) std::printf("; min clearance %.3f m (r_safe %.2f)", min_clear, p.r_safe);
+  if (!obstacles.empty()) {
+    std::printf("; min clearance %.3f m at the ticks, %.3f m between them (r_safe %.2f)", min_clear,
+                std::min(min_clear, min_clear_between), p.r_safe);
+  }
   std::printf("\n\n");
+}
+
+// Which lateral cone offsets the printed formulation passes, per horizon: straight line at 0.7 m/s, a cone at
+// (5, offset), 25 s of closed loop.
+void deadlock_study(Params p) {
+  std::printf("deadlock study: straight line at 0.7 m/s, cone at (5 m, offset), 25 s\n");
+  std::printf("  %4s %8s %8s %12s %12s %14s\n", "N", "offset", "passed", "min clear", "final x", "cpu median us");
+  for (int N : {15, 20, 30}) {
+    for (double offset : {0.0, 0.1, 0.2, 0.3, 0.35, 0.4, 0.45, 0.5}) {
+      p.horizon = N;
+      p.time_budget = std::numeric_limits<double>::infinity();
+      Solver solver(p);
+      const sim::StraightLine line({0.0, 0.0}, 0.0, 0.7, 40.0);
+      const std::vector<sim::Obstacle> obstacles = {{{5.0, offset}, {0.0, 0.0}}};
+      Problem pb;
+      Eigen::Vector3d x(0.0, 0.0, 0.0);
+      Eigen::Vector2d u(0.0, 0.0);
+      double min_clear = 1e9;
+      std::vector<double> cpu;
+      for (int k = 0; k < 250; ++k) {
+        sim::fill_problem(p, line, k * p.sample_time, x, u, obstacles, pb);
+        const double c0 = thread_cpu_seconds();
+        u = solver.solve(pb).u0;
+        cpu.push_back((thread_cpu_seconds() - c0) * 1e6);
+        x = sim::plant_step(x, u, p.sample_time);
+        min_clear = std::min(min_clear, sim::clearance(x, obstacles, 0.0));
+      }
+      std::printf("  %4d %8.2f %8s %12.3f %12.2f %14.1f\n", N, offset, x(0) > 10.0 ? "yes" : "stuck", min_clear,
+                  x(0), percentile(cpu, 0.5));
+    }
+  }
+  std::printf("\n");
 }
 
 }  // namespace
@@ -137,6 +195,7 @@ void run(const char* name, const Params& p, const std::vector<sim::Obstacle>& ob
 int main(int argc, char** argv) {
   Params p;
   int repeat = 1;
+  bool study = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::atof(argv[++i]) : 0.0; };
@@ -147,10 +206,12 @@ int main(int argc, char** argv) {
     else if (a == "--qp-tolerance") p.qp_tolerance = next();
     else if (a == "--max-sqp") p.max_sqp_iterations = static_cast<int>(next());
     else if (a == "--budget") p.time_budget = next();
+    else if (a == "--penalty") p.obstacle_penalty = next();
+    else if (a == "--deadlock-study") study = true;
     else {
       std::fprintf(stderr,
                    "usage: nmpc_bench [--rti] [--trace] [--repeat K] [--step-tolerance X] [--qp-tolerance X] "
-                   "[--max-sqp K] [--budget S]\n");
+                   "[--max-sqp K] [--budget S] [--penalty W] [--deadlock-study]\n");
       return 2;
     }
   }
@@ -179,6 +240,10 @@ int main(int argc, char** argv) {
               "tolerance %.0e, budget %.1f ms\n\n",
               p.horizon, p.sample_time, p.substeps, to_string(p.mode), p.max_sqp_iterations, p.step_tolerance,
               p.qp_tolerance, p.time_budget * 1e3);
+  if (study) {
+    deadlock_study(p);
+    return 0;
+  }
   for (int r = 0; r < repeat; ++r) {
     run("orchard, no obstacles", p, {}, 0.0);
     run("orchard, 3 static + 2 moving obstacles beside the centre line", p, beside, 0.0);

@@ -111,6 +111,8 @@ TEST_P(NmpcVersusIpopt, SameOptimumAndKkt) {
   RecordProperty("qp_iterations", r.qp_iterations);
   RecordProperty("active_obstacle_rows", static_cast<int>((qp.lambda_rows().array() > 1e-6).count()));
   RecordProperty("max_bound_multiplier", std::to_string(max_lambda));
+  RecordProperty("max_obstacle_multiplier",
+                 std::to_string(ocp.num_constraints() > 0 ? qp.lambda_rows().maxCoeff() : 0.0));
 }
 
 INSTANTIATE_TEST_SUITE_P(

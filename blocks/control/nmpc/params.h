@@ -40,7 +40,7 @@ struct Params {
   // reached within the horizon. Soft, with an exact L1 penalty of this weight per m^2 of violation.
   double r_safe = 0.6;               // [m]
   int max_obstacles = 8;             // capacity (<= kMaxObstacles)
-  double obstacle_penalty = 1000.0;  // L1 weight [cost / m^2]; exact when larger than every multiplier
+  double obstacle_penalty = 1e4;     // L1 weight [cost / m^2]; exact when larger than every multiplier
 
   // Solver.
   Mode mode = Mode::kSqp;

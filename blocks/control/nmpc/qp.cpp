@@ -216,7 +216,8 @@ QpStatus QpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, con
                          const Eigen::Ref<const Eigen::VectorXd>& b, double penalty, const QpSettings& settings) {
   m_ = static_cast<int>(A.rows());
   iterations_ = 0;
-  if (m_ > m_max_ || A.cols() != n_ || b.size() != m_ || H.rows() != n_ || g.size() != n_) {
+  if (m_ > m_max_ || A.cols() != n_ || b.size() != m_ || H.rows() != n_ || g.size() != n_ ||
+      !((upper - lower).minCoeff() > 0.0)) {
     m_ = 0;
     return QpStatus::kNumericalFailure;
   }

@@ -37,7 +37,8 @@ class QpSolver {
   int n() const { return n_; }
   int max_rows() const { return m_max_; }
 
-  // A.rows() == b.size() <= m_max. Returns kSolved when the tolerances are met.
+  // A.rows() == b.size() <= m_max, lower < upper. Returns kSolved when the tolerances are met, kNumericalFailure
+  // for inconsistent sizes or bounds, a failed factorisation or non-finite values.
   QpStatus solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
                  const Eigen::VectorXd& upper, const Eigen::Ref<const Eigen::MatrixXd>& A,
                  const Eigen::Ref<const Eigen::VectorXd>& b, double penalty, const QpSettings& settings);

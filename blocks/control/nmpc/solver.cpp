@@ -198,12 +198,14 @@ Result Solver::solve(const Problem& pb) {
   qs.tolerance = p_.qp_tolerance;
   qs.deadline = deadline;
   const int max_iter = (p_.mode == Mode::kRti) ? std::min(p_.max_sqp_iterations, 1) : p_.max_sqp_iterations;
+  double warm_violation = 0.0;
   for (int it = 0; it < max_iter; ++it) {
     if (Clock::now() >= deadline) {
       status = Status::kTimeout;
       break;
     }
     const double phi = ocp_.linearize(U_);
+    if (it == 0) warm_violation = ocp_.max_violation();
     lower_ = -bound_max_ - U_;
     upper_ = bound_max_ - U_;
     if (m > 0) b_.head(m) = -ocp_.constraints();
@@ -281,10 +283,15 @@ Result Solver::solve(const Problem& pb) {
 
   // Value of the final iterate (also restores the OCP state after a rejected trial).
   ocp_.evaluate(U_);
+  // A converged SQP iterate is the optimum of the exact-penalty problem and is applied as it is (a violation left
+  // in it cannot be avoided). Any other iterate (iteration cap, time budget, line-search failure, the RTI step)
+  // improved the merit over the warm start; it is applied if its predicted clearance deficit is within the
+  // tolerance or no worse than the warm start's, else the fallback decides.
+  const bool converged = status == Status::kSolved && p_.mode == Mode::kSqp;
   const bool iterate_ok =
       finite(U_) && std::isfinite(ocp_.merit()) &&
-      (status == Status::kSolved ||
-       (r.accepted_steps > 0 && ocp_.max_violation() <= p_.fallback_clearance_tolerance));
+      (converged || (r.accepted_steps > 0 && (ocp_.max_violation() <= p_.fallback_clearance_tolerance ||
+                                              ocp_.max_violation() <= warm_violation)));
   r.status = status;
   switch (status) {
     case Status::kSolved: ++counters_.solved; break;

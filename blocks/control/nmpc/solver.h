@@ -6,7 +6,6 @@
 // the shifted previous solution if it is still valid, else a stop). See docs/nmpc.md.
 
 #include <chrono>
-#include <memory>
 
 #include <Eigen/Core>
 
@@ -17,6 +16,10 @@
 
 namespace trellis::nmpc {
 
+// Why the SQP stopped. Which trajectory is applied is Result::fallback: a converged SQP iterate always; any other
+// iterate (also the RTI step) if it improved on the warm start and its predicted clearance deficit is within
+// fallback_clearance_tolerance or no worse than the warm start's; otherwise the shifted previous solution if it is
+// still valid, else a stop.
 enum class Status {
   kSolved,            // SQP converged (||d||_inf <= step_tolerance); in RTI mode: the one QP step was taken
   kMaxIterations,     // max_sqp_iterations QPs solved without convergence
