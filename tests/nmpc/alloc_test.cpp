@@ -156,6 +156,7 @@ TEST(NmpcAllocations, SqpWithObstaclesAllocatesNothingFromTheFirstSolveOn) {
 TEST(NmpcAllocations, RtiAllocatesNothing) {
   Params p;
   p.mode = Mode::kRti;
+  p.time_budget = std::numeric_limits<double>::infinity();
   p.max_obstacles = 4;
   Solver solver(p);
   long mallocs = -1, news = -1;
