@@ -9,7 +9,9 @@
 // the slacks s and all bound and inequality multipliers are eliminated, so each iteration factors one n x n matrix
 // H + D_box + A^T D A (Cholesky, Eigen::LLT), whatever m is. Workspace is allocated at construction for n and up to
 // m_max rows; solve() does not allocate. A^T D A is accumulated by rank-one updates of the lower triangle that
-// skip the trailing zeros of each row (a row of stage k touches the first 2k inputs only).
+// skip the trailing zeros of each row (a row of stage k touches the first 2k inputs only). Safeguards that the
+// SQP's QPs needed (docs/nmpc.md, 3.2): Mehrotra's starting point built from a centred point, up to two Gondzio
+// centrality correctors per iteration, and a wide-neighbourhood step rule.
 
 #include <chrono>
 #include <vector>
