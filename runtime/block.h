@@ -6,6 +6,9 @@
 // outside world).
 //
 // Hooks, in the order the scheduler calls them:
+//   check()        once when the graph is compiled, after widths and sample times are resolved and the block is
+//                  bound: checks that depend on them (throw ParamError or std::invalid_argument; the loader
+//                  reports it at the block, and `trellis check` sees it).
 //   initialize()   once before tick 0: initial continuous and discrete states, and initial outputs if the block
 //                  has no feedthrough (e.g. a unit delay's initial condition).
 //   output(tick)   at every sample hit of the block (continuous blocks: every major step and, when they feed an
@@ -113,6 +116,7 @@ class Block {
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
 
+  virtual void check() const {}
   virtual void initialize() {}
   virtual void output(const Tick& tick) = 0;
   virtual void update(const Tick&) {}

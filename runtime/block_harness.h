@@ -34,6 +34,8 @@ class BlockHarness {
   void set_input(const std::string& name, const std::vector<double>& value);
   Eigen::VectorXd output(const std::string& name) const;
 
+  // The block's checks of resolved widths and sample times (the compiler runs them before a graph may start).
+  void check() const { block_->check(); }
   void initialize() { block_->initialize(); }
   void output_at(double t, std::int64_t k = 0) { block_->output(Tick{t, k, true}); }
   void update_at(double t, std::int64_t k = 0) { block_->update(Tick{t, k, true}); }

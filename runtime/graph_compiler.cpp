@@ -79,6 +79,7 @@ class Compiler {
     resolve_sample_times();
     sink_.throw_if_any();
     bind();
+    check_resolved();
     outputs_used_by_log_and_metrics();
     sink_.throw_if_any();
     return std::move(g_);
@@ -93,6 +94,7 @@ class Compiler {
   void order_blocks();
   void resolve_sample_times();
   void bind();
+  void check_resolved();
   void outputs_used_by_log_and_metrics();
 
   std::optional<SampleTime> parse_sample_time(const ValueSpec& v);
@@ -711,6 +713,24 @@ void Compiler::bind() {
   }
 }
 
+// Blocks' own checks of what only resolution decides (input widths, sample periods).
+void Compiler::check_resolved() {
+  for (const CompiledBlock& b : g_->blocks) {
+    try {
+      b.block->check();
+    } catch (const ParamError& e) {
+      SourceLoc where = b.loc;
+      if (const BlockSpec* spec = spec_.find_block(b.name))
+        for (const auto& [name, value] : spec->params)
+          if (name == e.param()) where = value.loc;
+      sink_.error(where, "block '" + b.name + "' (" + b.type->name + "): " +
+                             (e.param().empty() ? "" : "parameter '" + e.param() + "': ") + e.what());
+    } catch (const std::exception& e) {
+      sink_.error(b.loc, "block '" + b.name + "' (" + b.type->name + "): " + e.what());
+    }
+  }
+}
+
 void Compiler::outputs_used_by_log_and_metrics() {
   std::set<std::string> logged;
   auto log = [&](const PortRef& ref) {
@@ -768,7 +788,16 @@ int CompiledGraph::find_block(const std::string& n) const {
   return -1;
 }
 
-std::pair<int, int> CompiledGraph::resolve_output(const PortRef& ref) const {
+std::pair<int, int> CompiledGraph::resolve_output(const PortRef& given) const {
+  PortRef ref = given;
+  if (const auto alias = spec.output_aliases.find(given.block + "." + given.port); alias != spec.output_aliases.end()) {
+    ref = alias->second;  // a subsystem's exported output: compose the slices
+    if (given.sliced) {
+      ref.begin = alias->second.begin + given.begin;
+      ref.end = given.end < 0 ? alias->second.end : alias->second.begin + given.end;
+      ref.sliced = true;
+    }
+  }
   const int b = find_block(ref.block);
   if (b < 0) throw GraphError(ref.loc, "the graph has no block '" + ref.block + "'");
   const CompiledBlock& cb = blocks[b];

@@ -633,6 +633,13 @@ void Loader::resolve_input(const PortRef& ref, std::vector<PortRef>& out, int de
 }
 
 void Loader::resolve_exported_refs() {
+  // Exported outputs stay reachable under their instance name ("controller.u") for tools and tests.
+  for (const auto& [instance, exports] : instances_) {
+    for (const auto& [port, ref] : exports.outputs) {
+      PortRef resolved{instance, port, 0, -1, false, ref.loc};
+      if (resolve_output(resolved)) g_.output_aliases[instance + "." + port] = resolved;
+    }
+  }
   std::vector<WireSpec> wires;
   for (WireSpec w : g_.wires) {
     if (!resolve_output(w.from)) continue;
@@ -688,6 +695,10 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value) {
     } else {
       sink_.error(value.loc, "override of '" + key + "': the graph has no block '" + block + "'");
     }
+    return;
+  }
+  if (param == "sample_time") {  // "--set controller/tracker/pose_in.sample_time=0.02"
+    b->sample_time = value;
     return;
   }
   for (auto& [name, v] : b->params) {

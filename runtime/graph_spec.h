@@ -106,6 +106,8 @@ struct GraphSpec {
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;
   std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first
+  // "instance.port" of every subsystem's exported output -> the internal output it names.
+  std::map<std::string, PortRef> output_aliases;
 
   const BlockSpec* find_block(const std::string& name) const;
   BlockSpec* find_block(const std::string& name);

@@ -30,11 +30,14 @@ class TimeScaleBlock final : public Block {
     d.discrete_states(2);  // [h, epsilon]
   }
 
-  void initialize() override {
+  void check() const override {
     if (!(sample_period() > 0.0))
       throw std::invalid_argument(
           "reference.time_scale needs a periodic sample time (it advances h by epsilon T each period); give the "
           "block a 'sample_time' or drive it from a periodic block such as a math.zero_order_hold of the pose");
+  }
+
+  void initialize() override {
     auto x = discrete_state();
     x[0] = h0_;
     x[1] = 1.0;

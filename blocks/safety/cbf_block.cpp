@@ -39,7 +39,7 @@ class CbfBlock final : public Block {
     nearest_ = d.output("nearest", 1, "index of the obstacle with the smallest clearance (-1: none)");
   }
 
-  void initialize() override {
+  void check() const override {
     const int w = width(obstacles_);
     if (w % kObstacleFields != 0 || w / kObstacleFields > static_cast<int>(laws::kMaxObstacles))
       throw std::invalid_argument("safety.cbf: input 'obstacles' is " + std::to_string(w) +

@@ -225,7 +225,7 @@ TEST(ReferenceTimeScale, ErrorsAndConfiguration) {
   EXPECT_CONTAINS(error_of("reference.time_scale", "{eps_max: 0.5}"), "parameter 'eps_max' = 0.5 is out of range");
   EXPECT_CONTAINS(error_of("reference.time_scale", "{mode: faster}"), "one of: lead_aware, printed");
   BlockHarness b("reference.time_scale", "{}");  // no period
-  EXPECT_THROW(b.initialize(), std::invalid_argument);
+  EXPECT_THROW(b.check(), std::invalid_argument);
   BlockHarness ok("reference.time_scale", "{}", every(0.01));
   EXPECT_EQ(ok.declarations().inputs()[0].feedthrough, Feedthrough::None);
 }
@@ -417,15 +417,16 @@ TEST(SafetyCbf, DeadAheadTurnsToTheChosenSideAndCanBeDisabled) {
 TEST(SafetyCbf, BadObstacleWidthNonFiniteSlotsAndParameterErrors) {
   BlockHarness b7("safety.cbf", "{}", {.input_widths = {{"obstacles", 7}}});
   try {
-    b7.initialize();
+    b7.check();
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_CONTAINS(e.what(), "'obstacles' is 7 wide; expected 5 per obstacle");
   }
   BlockHarness b85("safety.cbf", "{}", {.input_widths = {{"obstacles", 85}}});
-  EXPECT_THROW(b85.initialize(), std::invalid_argument);  // 17 > 16 obstacles
+  EXPECT_THROW(b85.check(), std::invalid_argument);  // 17 > 16 obstacles
 
   BlockHarness b("safety.cbf", "{}", {.input_widths = {{"obstacles", 10}}});
+  b.check();
   b.initialize();
   b.set_input("pose", {0, 0, 0});
   b.set_input("u_c", {0.7, 0});

@@ -312,13 +312,11 @@ wires:
   EXPECT_NEAR(bdf.roll[150], (1000 * -0.9 + 20000 * 1.0) / 21000.0, 1e-3);  // held: the predicted equilibrium
 }
 
-TEST(ControllerGraphs, AnObstacleVectorThatIsNotFivePerObstacleFailsBeforeTheFirstTick) {
-  auto g = compile(kShared, {"obstacles.value=[1, 2, 3, 4, 5, 6, 7]"});
-  Simulator sim(*g);
+TEST(ControllerGraphs, AnObstacleVectorThatIsNotFivePerObstacleIsAGraphError) {
   try {
-    sim.initialize();
+    compile(kShared, {"obstacles.value=[1, 2, 3, 4, 5, 6, 7]"});
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const GraphError& e) {
     EXPECT_NE(std::string(e.what()).find("'obstacles' is 7 wide"), std::string::npos) << e.what();
   }
 }

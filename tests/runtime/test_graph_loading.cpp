@@ -53,6 +53,21 @@ TEST(Overrides, SetAndParameterFilesApplyInOrder) {
   EXPECT_EQ(g->final_tick, 50);
 }
 
+TEST(Overrides, SetReachesSampleTimes) {
+  LoadOptions options;
+  options.sets = {"first/twice.sample_time=0.5"};
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml", options));
+  EXPECT_EQ(g->blocks[g->find_block("first/twice")].sample_time, SampleTime::periodic({1, 2}));
+}
+
+TEST(Subsystems, ExportedOutputsResolveUnderTheInstanceName) {
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml"));
+  run_ticks(*g, 1);
+  EXPECT_DOUBLE_EQ(signal(*g, "second.y", 1), 12.0);
+  std::string why;
+  EXPECT_EQ(g->resolve_output(*parse_port_ref("second.y[1]", {}, why)).second, 1);
+}
+
 TEST(Overrides, NamingASubsystemInsteadOfABlockIsExplained) {
   LoadOptions options;
   options.sets = {"second.k=3"};
