@@ -41,3 +41,11 @@ if(TRELLIS_BUILD_BENCH)
   add_executable(trellis_dds_latency_bench bench/dds_latency_bench.cpp testing/alloc_counter.cpp)
   target_link_libraries(trellis_dds_latency_bench PRIVATE trellis_dds trellis_warnings)
 endif()
+
+# The DDS blocks (io/dds/blocks/*_block.cpp, with their shared support code): an OBJECT library so that their
+# registrations are linked; the CLI links it when it exists (runtime/cli/CMakeLists.txt). docs/deploy.md.
+file(GLOB _trellis_dds_block_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
+add_library(trellis_dds_blocks OBJECT ${_trellis_dds_block_sources})
+target_link_libraries(trellis_dds_blocks PUBLIC trellis_dds trellis_runtime trellis_laws PRIVATE trellis_warnings)
+# Lets code linked with the blocks (the CLI's `trellis launch`) know that DDS is built.
+target_compile_definitions(trellis_dds_blocks INTERFACE TRELLIS_HAVE_DDS_BLOCKS=1)

@@ -1,0 +1,101 @@
+// dds.cmd_vel_reader: the base's side of the velocity command (geometry_msgs/Twist on rt/cmd_vel, or
+// TwistStamped), as a Husky driver sees it: used by graphs/deploy/sim_robot.yaml, the simulated robot. Like the
+// driver's command timeout, a command older than the deadline is replaced by zero.
+
+#include "io/dds/blocks/endpoints.h"
+#include "runtime/registry.h"
+
+namespace trellis::dds::blocks {
+namespace {
+
+class CmdVelReaderBlock final : public Block {
+ public:
+  CmdVelReaderBlock(const Params& p, Declarations& d)
+      : settings_(resolve_domain(p)),
+        topic_(topic_of(p)),
+        qos_(qos_of(p)),
+        stamped_(p.text("message") == "twist_stamped"),
+        limits_{p.real("max_u"), p.real("max_r")},
+        prefix_(metric_prefix(topic_)) {
+    held_.deadline_s = p.real("deadline");
+    u_ = d.output("u", 2, "[u (m/s), r (rad/s)] = [linear.x, angular.z] of the held command; 0 while stale");
+    valid_ = d.output("valid", 1, "1 while a valid command younger than the deadline is held");
+    stale_ = d.output("stale", 1, "1 - valid");
+    age_ = d.output("age", 1, "age of the held command (s, monotonic clock), +inf before the first");
+    rejected_ = d.output("rejected", 1, "commands rejected so far (non-finite or beyond the limits)");
+  }
+
+  void initialize() override {
+    if (stamped_)
+      stamped_reader_.open(settings_, topic_, qos_);
+    else
+      reader_.open(settings_, topic_, qos_);
+    write_outputs(failsafe::kInf);
+  }
+
+  void output(const Tick& tick) override {
+    TakeInfo info;
+    if (stamped_) {
+      if (stamped_reader_.poll(stamped_msg_, info)) accept(stamped_msg_.twist, info);
+    } else {
+      if (reader_.poll(msg_, info)) accept(msg_, info);
+    }
+    const double now = monotonic_s();
+    write_outputs(held_.age(now));
+    held_.tick(!held_.fresh(now), tick.t);
+  }
+
+  void report(MetricsReport& m) const override {
+    held_.report(m, prefix_, stamped_ ? stamped_reader_.errors() : reader_.errors());
+  }
+
+ private:
+  void accept(const msg::Twist& t, const TakeInfo& info) {
+    const double v[6] = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
+    if (held_.arrive(failsafe::check_twist(v, limits_), seconds_of(info.received))) {
+      u_value_ = t.linear.x;
+      r_value_ = t.angular.z;
+    }
+  }
+  void write_outputs(double age) {
+    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    out<2>(u_) = fresh ? Eigen::Vector2d(u_value_, r_value_) : Eigen::Vector2d::Zero();
+    out(valid_)[0] = fresh ? 1.0 : 0.0;
+    out(stale_)[0] = fresh ? 0.0 : 1.0;
+    out(age_)[0] = age;
+    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
+  }
+
+  DomainSettings settings_;
+  std::string topic_;
+  QosProfile qos_;
+  bool stamped_;
+  failsafe::TwistLimits limits_;
+  std::string prefix_;
+  HeldSample held_;
+  double u_value_ = 0.0, r_value_ = 0.0;
+  BlockReader<msg::Twist> reader_;
+  BlockReader<msg::TwistStamped> stamped_reader_;
+  msg::Twist msg_{};
+  msg::TwistStamped stamped_msg_{};
+  OutputPort u_, valid_, stale_, age_, rejected_;
+};
+
+BlockType cmd_vel_reader_type() {
+  std::vector<ParamSpec> params = endpoint_params("cmd_vel", "default", "the base's velocity command");
+  params.push_back(param::choice("message", "twist", {"twist", "twist_stamped"}, "Twist or TwistStamped"));
+  params.push_back(deadline_param(0.5, "command timeout: an older command is replaced by zero (as the base does)"));
+  params.push_back(param::real("max_u", 5.0, "m/s", "|linear.x| beyond this is rejected").in(Interval::above(0)));
+  params.push_back(param::real("max_r", 5.0, "rad/s", "|angular.z| beyond this is rejected").in(Interval::above(0)));
+  return {"dds.cmd_vel_reader",
+          "A base's velocity command input over DDS (Twist on rt/cmd_vel) with a command timeout.",
+          "Takes the newest command at each hit without blocking; rejects (counts, holds the last valid) a command "
+          "with any non-finite component or |linear.x|, |angular.z| beyond the limits. u = [linear.x, angular.z] "
+          "while a valid command is younger than the deadline, else zero (the base's command timeout).",
+          std::move(params), factory_of<CmdVelReaderBlock>()};
+}
+
+TRELLIS_REGISTER_BLOCK(cmd_vel_reader_type());
+
+}  // namespace
+}  // namespace trellis::dds::blocks

@@ -1,0 +1,205 @@
+// dds.remote_stick: the operator's force-feedback side stick at the other end of the link, standing in for the
+// simulated hmi.stick named `stick` (input target, output stick). It reads sensor_msgs/Joy (rt/joy: axes ->
+// [u_joy, r_joy], buttons) and publishes the target the stick should follow (trellis_msgs/ForceFeedbackTarget on
+// rt/trellis/force_feedback) from its `target` input, the controller's mapped automatic input (u_m, r_m).
+// Joystick link fail-safe: while no valid Joy is younger than the deadline (0.25 s), the stick reads as its
+// target (released: the blend gives u = u_a) or, by choice, a stop is requested.
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/dds/blocks/endpoints.h"
+#include "runtime/registry.h"
+
+namespace trellis::dds::blocks {
+namespace {
+
+failsafe::LinkLossAction action_of(const std::string& s) {
+  return s == "stop" ? failsafe::LinkLossAction::stop : failsafe::LinkLossAction::release;
+}
+
+class RemoteStickBlock final : public Block {
+ public:
+  RemoteStickBlock(const Params& p, Declarations& d)
+      : settings_(resolve_domain(p)),
+        topic_(topic_of(p)),
+        qos_(qos_of(p)),
+        on_loss_(action_of(p.text("on_loss"))),
+        before_first_(action_of(p.text("before_first"))),
+        max_delay_(p.real("max_delay")),
+        n_buttons_(static_cast<int>(p.integer("buttons"))),
+        feedback_topic_(p.text("feedback_topic")),
+        feedback_qos_(qos_of(p, "feedback_qos", "depth")),
+        stiffness_pitch_(p.real("stiffness_pitch")),
+        stiffness_roll_(p.real("stiffness_roll")),
+        prefix_(metric_prefix(topic_)) {
+    axes_.axis_u = static_cast<int>(p.integer("axis_u"));
+    axes_.axis_r = static_cast<int>(p.integer("axis_r"));
+    axes_.sign_u = p.real("sign_u");
+    axes_.sign_r = p.real("sign_r");
+    axes_.tolerance = p.real("axis_tolerance");
+    if (axes_.axis_u == axes_.axis_r) throw ParamError("axis_r", "axis_u and axis_r must be different axes");
+    for (const char* s : {"sign_u", "sign_r"})
+      if (std::abs(p.real(s)) != 1.0) throw ParamError(s, "a sign is +1 or -1");
+    if (!feedback_topic_.empty()) (void)topic_of(p, "feedback_topic");
+    held_.deadline_s = p.real("deadline");
+    buttons_value_.assign(static_cast<std::size_t>(n_buttons_), 0.0);
+    target_ = d.input("target", 2, "force-feedback target [u_m, r_m] (normalised): published for the operator station, "
+                                   "and what the stick reads as while released");
+    stick_ = d.output("stick", 2, "what the controller reads [u_joy, r_joy] in [-1, 1]: the operator's stick, or the "
+                                  "target while the link is lost");
+    raw_ = d.output("raw", 2, "the last valid stick position received [u_joy, r_joy] (0 before the first)");
+    buttons_ = d.output("buttons", n_buttons_, "the last valid buttons (0 where the message has fewer)");
+    valid_ = d.output("valid", 1, "1 while the link is up: a valid Joy younger than the deadline is held");
+    stale_ = d.output("stale", 1, "1 - valid");
+    age_ = d.output("age", 1, "age of the held Joy (s, monotonic clock), +inf before the first");
+    released_ = d.output("released", 1, "1 while the fail-safe substitutes the target for the stick");
+    stop_ = d.output("stop", 1, "1 while the fail-safe requests a stop (on_loss/before_first: stop); wire it into "
+                                "dds.cmd_vel_writer's stop input");
+    rejected_ = d.output("rejected", 1, "Joy messages rejected so far (non-finite, out of range, too few axes, late)");
+  }
+
+  void initialize() override {
+    joy_reader_.open(settings_, topic_, qos_);
+    if (!feedback_topic_.empty()) ff_writer_.open(settings_, feedback_topic_, feedback_qos_);
+    out(stick_).setZero();
+    out(raw_).setZero();
+    out(buttons_).setZero();
+    out(valid_)[0] = 0.0;
+    out(stale_)[0] = 1.0;
+    out(age_)[0] = failsafe::kInf;
+    out(released_)[0] = 1.0;
+    out(stop_)[0] = before_first_ == failsafe::LinkLossAction::stop ? 1.0 : 0.0;
+    out(rejected_)[0] = 0.0;
+  }
+
+  void output(const Tick& tick) override {
+    TakeInfo info;
+    if (joy_reader_.poll(joy_, info)) accept(info);
+    const double now = monotonic_s();
+    const double age = held_.age(now);
+    const bool link = failsafe::is_fresh(age, held_.deadline_s);
+    const auto target = in<2>(target_);
+    const failsafe::StickDecision dec = failsafe::stick_failsafe(
+        link, u_joy_, r_joy_, target[0], target[1], held_.has ? on_loss_ : before_first_);
+    out<2>(stick_) = Eigen::Vector2d(dec.u_joy, dec.r_joy);
+    out<2>(raw_) = Eigen::Vector2d(u_joy_, r_joy_);
+    auto b = out(buttons_);
+    for (int i = 0; i < n_buttons_; ++i) b[i] = buttons_value_[static_cast<std::size_t>(i)];
+    out(valid_)[0] = link ? 1.0 : 0.0;
+    out(stale_)[0] = link ? 0.0 : 1.0;
+    out(age_)[0] = age;
+    out(released_)[0] = dec.released ? 1.0 : 0.0;
+    out(stop_)[0] = dec.stop ? 1.0 : 0.0;
+    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
+    const double dt = held_.started && tick.t > held_.last_t ? tick.t - held_.last_t : 0.0;
+    if (held_.has) {
+      released_log_.record(dec.released, tick.t, dt);
+      stop_log_.record(dec.stop, tick.t, dt);
+    }
+    held_.tick(!link, tick.t);
+    publish_feedback(target[0], target[1]);
+  }
+
+  void report(MetricsReport& m) const override {
+    held_.report(m, prefix_, joy_reader_.errors());
+    m.set(prefix_ + "link_lost_events", static_cast<std::int64_t>(held_.stale_log.events));
+    m.set(prefix_ + "released_s", released_log_.active_time_s);
+    m.set(prefix_ + "stop_requested_s", stop_log_.active_time_s);
+    m.set(prefix_ + "feedback_written", static_cast<std::int64_t>(ff_writer_.stats().written));
+  }
+
+ private:
+  void accept(const TakeInfo& info) {
+    const msg::Joy& j = joy_.get();
+    double u = 0.0, r = 0.0;
+    failsafe::Verdict v = failsafe::check_stick(seq_view(j.axes), axes_, u, r);
+    if (v == failsafe::Verdict::accepted)
+      v = failsafe::check_delay(stamp_seconds(j.header), 1e-9 * static_cast<double>(ros_now_ns()), max_delay_);
+    if (!held_.arrive(v, seconds_of(info.received))) return;
+    u_joy_ = u;
+    r_joy_ = r;
+    const auto buttons = seq_view(j.buttons);
+    for (int i = 0; i < n_buttons_; ++i)
+      buttons_value_[static_cast<std::size_t>(i)] =
+          static_cast<std::size_t>(i) < buttons.size() ? static_cast<double>(buttons[static_cast<std::size_t>(i)]) : 0.0;
+  }
+
+  void publish_feedback(double pitch, double roll) {
+    if (!ff_writer_.is_open()) return;
+    msg::ForceFeedbackTarget f{};
+    stamp_header(f.header, "");
+    const bool ok = std::isfinite(pitch) && std::isfinite(roll);
+    f.pitch = ok ? std::clamp(pitch, -1.0, 1.0) : 0.0;
+    f.roll = ok ? std::clamp(roll, -1.0, 1.0) : 0.0;
+    f.pitch_stiffness = stiffness_pitch_;
+    f.roll_stiffness = stiffness_roll_;
+    f.enabled = ok;
+    (void)ff_writer_.write(f);
+  }
+
+  DomainSettings settings_;
+  std::string topic_;
+  QosProfile qos_;
+  failsafe::LinkLossAction on_loss_, before_first_;
+  double max_delay_;
+  int n_buttons_;
+  std::string feedback_topic_;
+  QosProfile feedback_qos_;
+  double stiffness_pitch_, stiffness_roll_;
+  std::string prefix_;
+  failsafe::StickAxes axes_;
+  HeldSample held_;
+  failsafe::ConditionLog released_log_, stop_log_;
+  double u_joy_ = 0.0, r_joy_ = 0.0;
+  std::vector<double> buttons_value_;
+  BlockReader<msg::Joy> joy_reader_;
+  BlockWriter<msg::ForceFeedbackTarget> ff_writer_;
+  Sample<msg::Joy> joy_{MessageTraits<msg::Joy>::default_reserve};
+  InputPort target_;
+  OutputPort stick_, raw_, buttons_, valid_, stale_, age_, released_, stop_, rejected_;
+};
+
+BlockType remote_stick_type() {
+  std::vector<ParamSpec> params = endpoint_params("joy", "sensor_data", "the operator's stick (sensor_msgs/Joy)");
+  params.push_back(deadline_param(0.25, "largest age of a valid Joy while the link counts as up (paper: < 0.25 s)"));
+  params.push_back(param::choice("on_loss", "release", {"release", "stop"},
+                                 "link lost: release = the stick reads as its target, so u = u_a (continue "
+                                 "automatically); stop = request a zero command"));
+  params.push_back(param::choice("before_first", "stop", {"release", "stop"},
+                                 "before the first valid Joy: stop (wait for the operator station) or release"));
+  params.push_back(param::integer("axis_u", 0, "index of the pitch (surge) axis in Joy.axes").in(Interval::closed(0, 63)));
+  params.push_back(param::integer("axis_r", 1, "index of the roll (yaw rate) axis in Joy.axes").in(Interval::closed(0, 63)));
+  params.push_back(param::real("sign_u", 1.0, "", "+1 or -1: u_joy = sign_u * axes[axis_u]"));
+  params.push_back(param::real("sign_r", 1.0, "", "+1 or -1: r_joy = sign_r * axes[axis_r]"));
+  params.push_back(param::real("axis_tolerance", 0.05, "", "read axes beyond 1 + this are out of range (then clamped "
+                                                           "to [-1, 1])")
+                       .in(Interval::closed(0, 1)));
+  params.push_back(param::integer("buttons", 1, "width of the buttons output").in(Interval::closed(1, 64)));
+  params.push_back(max_delay_param());
+  params.push_back(param::text("feedback_topic", "trellis/force_feedback",
+                               "where the target is published (ForceFeedbackTarget); empty: not published"));
+  params.push_back(param::choice("feedback_qos", "default", {"default", "sensor_data", "reliable", "best_effort"},
+                                 "QoS of the force-feedback writer"));
+  params.push_back(param::real("stiffness_pitch", 1000.0, "", "pitch_stiffness sent (Table IV: 1000)")
+                       .in(Interval::at_least(0)));
+  params.push_back(param::real("stiffness_roll", 1000.0, "", "roll_stiffness sent (Table IV: 1000)")
+                       .in(Interval::at_least(0)));
+  return {"dds.remote_stick",
+          "The operator's force-feedback stick over DDS: Joy in (with the link-loss fail-safe), target out.",
+          "Ports as hmi.stick (input target, output stick) so that it replaces it by name. Each hit: takes the newest "
+          "Joy without blocking; rejects (counts, holds the last valid) a message with any non-finite axis, with "
+          "fewer axes than axis_u/axis_r need (malformed), with a read axis beyond 1 + axis_tolerance, or older "
+          "than max_delay by its stamp. link = a valid Joy younger than `deadline` (monotonic clock) is held. With "
+          "the link, stick = [sign_u axes[axis_u], sign_r axes[axis_r]]; without it, stick = target (released: "
+          "V_h = 0 and the blend gives u = u_a) and, with on_loss (before_first, until the first Joy) = stop, "
+          "stop = 1. Publishes ForceFeedbackTarget {pitch = target[0], roll = target[1] clamped to [-1, 1], "
+          "stiffnesses, enabled = finite target} every hit. Metrics dds.<topic>.*: link_lost_events, stale_s, "
+          "released_s, rejected_*.",
+          std::move(params), factory_of<RemoteStickBlock>()};
+}
+
+TRELLIS_REGISTER_BLOCK(remote_stick_type());
+
+}  // namespace
+}  // namespace trellis::dds::blocks

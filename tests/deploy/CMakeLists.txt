@@ -1,0 +1,8 @@
+# Deployment tests: fail-safe logic, DDS blocks in one process, shutdown and launcher across processes, and the
+# field setup (robot, operator station, simulated robot) on loopback. Loopback only (127.0.0.1 / lo); domain ids
+# 100..149 (tests/dds has 150..199); every test has an alarm, every wait a timeout.
+trellis_test(deploy_failsafe_test SOURCES test_failsafe.cpp LIBS trellis_runtime trellis_blocks LABELS deploy)
+if(NOT TARGET trellis_dds_blocks)
+  return()
+endif()
+trellis_test(deploy_blocks_test SOURCES test_dds_blocks.cpp LIBS trellis_dds_blocks trellis_blocks LABELS "deploy;dds")
