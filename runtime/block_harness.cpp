@@ -1,5 +1,6 @@
 #include "runtime/block_harness.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "runtime/diagnostics.h"
@@ -62,8 +63,11 @@ BlockHarness::BlockHarness(const std::string& type, const std::string& params_ya
         throw std::invalid_argument("input '" + in.name + "' has an inherited width: give it in input_widths");
       in_width[i] = w->second;
     }
+    const bool unwired =
+        std::find(options.unconnected.begin(), options.unconnected.end(), in.name) != options.unconnected.end();
+    if (unwired && !in.optional) throw std::invalid_argument("input '" + in.name + "' is not optional: it must be wired");
     inputs_.emplace_back(in_width[i], 0.0);
-    BlockBinding::bind_input(*block_, i, inputs_.back().data(), in_width[i], true);
+    BlockBinding::bind_input(*block_, i, inputs_.back().data(), in_width[i], !unwired);
   }
   outputs_.reserve(n_out);
   for (int o = 0; o < n_out; ++o) {

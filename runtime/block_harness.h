@@ -23,6 +23,7 @@ struct HarnessOptions {
   double period = 0.0;                    // what sample_period() returns (0: continuous)
   std::map<std::string, int> input_widths;  // widths of inputs declared with an inherited width
   std::uint64_t seed = 1;
+  std::vector<std::string> unconnected;      // optional inputs left unwired: they read zeros, connected() is false
 };
 
 class BlockHarness {

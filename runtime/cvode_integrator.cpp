@@ -11,6 +11,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -39,6 +41,7 @@ class CvodeIntegrator final : public Integrator {
       matrix_ = SUNDenseMatrix(n, n, context_);
       linear_solver_ = SUNLinSol_Dense(y_, matrix_, context_);
       check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
+      check(CVodeSetJacFn(memory_, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
     } else {
       nonlinear_solver_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
       check(CVodeSetNonlinearSolver(memory_, nonlinear_solver_), "CVodeSetNonlinearSolver");
@@ -90,6 +93,29 @@ class CvodeIntegrator final : public Integrator {
     auto* self = static_cast<CvodeIntegrator*>(user);
     ++self->evaluations_;
     return self->f_.evaluate(self->f_.context, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : -1;
+  }
+
+  // A forward-difference Jacobian, column by column, in CVODE's scratch vectors. CVODE's own difference
+  // quotient (cvLsDenseDQJac) allocates a vector header on every evaluation; this one allocates nothing.
+  static int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector perturbed,
+                      N_Vector f_perturbed, N_Vector) {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    const int n = self->n_;
+    const double* y0 = N_VGetArrayPointer(y);
+    const double* f0 = N_VGetArrayPointer(fy);
+    double* yp = N_VGetArrayPointer(perturbed);
+    double* fp = N_VGetArrayPointer(f_perturbed);
+    std::memcpy(yp, y0, sizeof(double) * n);
+    const double root_eps = 1.4901161193847656e-08;  // sqrt of double epsilon
+    for (int j = 0; j < n; ++j) {
+      const double step = root_eps * std::max(std::fabs(y0[j]), 1.0);
+      yp[j] = y0[j] + step;
+      if (rhs(t, perturbed, f_perturbed, user) != 0) return -1;
+      double* column = SUNDenseMatrix_Column(J, j);
+      for (int i = 0; i < n; ++i) column[i] = (fp[i] - f0[i]) / step;
+      yp[j] = y0[j];
+    }
+    return 0;
   }
 
   static void on_error(int, const char*, const char*, char* message, void* user) {

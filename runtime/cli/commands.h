@@ -31,5 +31,6 @@ int check_command(const Options& options);
 int blocks_command(const Options& options);
 int draw_command(const Options& options);
 int deploy_command(const Options& options);
+int launch_command(const Options& options);  // runtime/cli/launch.cpp
 
 }  // namespace trellis::cli

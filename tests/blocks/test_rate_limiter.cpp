@@ -45,3 +45,17 @@ TEST(RateLimiter, RejectsANonPositiveRateWithItsRange) {
 
 }  // namespace
 }  // namespace trellis
+
+namespace trellis {
+namespace {
+
+TEST(BlockHarness, LeavesOptionalInputsUnconnected) {
+  BlockHarness b("plant.unicycle", "{}", {.unconnected = {"d"}});
+  b.initialize();
+  b.set_input("u", {1.0, 0.0});
+  EXPECT_DOUBLE_EQ(b.derivatives(0.0)[0], 1.0);  // the disturbance reads zeros
+  EXPECT_THROW(BlockHarness("plant.unicycle", "{}", {.unconnected = {"u"}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace trellis

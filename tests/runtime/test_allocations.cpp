@@ -94,8 +94,12 @@ metrics:
   mean_time: {signal: scaled_time.y, reduce: mean}
 )";
 
-TEST(Allocations, TenThousandTicksOfATwentyBlockGraphAllocateNothing) {
-  auto graph = compile_graph(load_graph_text(kTwentyBlocks, "inline.yaml", "."));
+class Allocations : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Allocations, TenThousandTicksOfATwentyBlockGraphAllocateNothing) {
+  LoadOptions solver;
+  solver.sets = {GetParam()};
+  auto graph = compile_graph(load_graph_text(kTwentyBlocks, "inline.yaml", ".", solver));
   ASSERT_EQ(graph->blocks.size(), 20u);
   Simulator sim(*graph);
   const auto log_path = std::filesystem::temp_directory_path() / "trellis_allocation_test.csv";
@@ -117,9 +121,12 @@ TEST(Allocations, TenThousandTicksOfATwentyBlockGraphAllocateNothing) {
   EXPECT_GT(sim.integrator_stats().resets, 100);  // the continuous solver really was restarted in the loop
 }
 
+INSTANTIATE_TEST_SUITE_P(EverySolver, Allocations,
+                         ::testing::Values("solver.method=adams", "solver.method=bdf", "solver.type=rk4"));
+
 void* volatile kept = nullptr;  // volatile, so that the compiler cannot elide the allocations below
 
-TEST(Allocations, TheCounterSeesAllocations) {
+TEST(AllocationCounter, SeesAllocations) {
   allocations = 0;
   counting = true;
   kept = ::operator new(64);
