@@ -14,7 +14,7 @@ class CommandGateBlock final : public Block {
   CommandGateBlock(const Params& p, Declarations& d)
       : limits_{p.real("max_u"), p.real("max_r")} {
     u_in_ = d.input("u", 2, "requested command [u (m/s), r (rad/s)]");
-    stop_ = d.optional_input("stop", kInheritedWidth,
+    stop_ = d.optional_input("stop", static_cast<int>(p.integer("stop_width")),
                              "stop requests, one per element (non-zero or NaN: stop); unconnected: none");
     u_ = d.output("u", 2, "the command to send: zero while stopped, else the request clamped to the limits");
     stopped_ = d.output("stopped", 1, "1 while the command is forced to zero");
@@ -42,7 +42,9 @@ BlockType command_gate_type() {
           "to [-max_u, max_u] x [-max_r, max_r]. stop_reasons has bit i set for each requesting element (at most "
           "32). dds.cmd_vel_writer applies the same rule before it publishes; docs/deploy.md, Fail-safes.",
           {param::real("max_u", 1.0, "m/s", "largest |surge speed| sent (Husky A200: 1.0)").in(Interval::above(0)),
-           param::real("max_r", 2.0, "rad/s", "largest |yaw rate| sent").in(Interval::above(0))},
+           param::real("max_r", 2.0, "rad/s", "largest |yaw rate| sent").in(Interval::above(0)),
+           param::integer("stop_width", 1, "width of the stop input (one element per stop reason)")
+               .in(Interval::closed(1, 32))},
           factory_of<CommandGateBlock>()};
 }
 

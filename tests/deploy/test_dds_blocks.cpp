@@ -15,9 +15,10 @@
 
 namespace {
 
-trellis::HarnessOptions tick() {
+trellis::HarnessOptions tick(std::map<std::string, int> widths = {}) {
   trellis::HarnessOptions o;
   o.period = 0.01;
+  o.input_widths = std::move(widths);
   return o;
 }
 
@@ -123,7 +124,7 @@ TEST(DdsBlocksDomain, OneParticipantPerDomainAndConflictsRefused) {
   w.initialize();
   r.initialize();
   w.set_input("pose", {1.0, 2.0, 0.5});
-  w.set_input("valid", {1.0});
+  w.set_input("stale", {0.0});
   double t = 0;
   EXPECT_TRUE(eventually([&] {
     w.step(t);
@@ -326,8 +327,8 @@ TEST(DdsRemoteStick, PublishesTheForceFeedbackTarget) {
 }
 
 TEST(DdsJoyWriter, RoundTripThroughTheRemoteStick) {
-  BlockHarness w("dds.joy_writer", params(109, "axes: 4, axis_u: 2, axis_r: 3, sign_u: -1"),
-                 {.period = 0.01, .input_widths = {{"buttons", 2}}});
+  BlockHarness w("dds.joy_writer", params(109, "axes: 4, axis_u: 2, axis_r: 3, sign_u: -1, buttons: 2"),
+                 tick());
   BlockHarness s("dds.remote_stick", params(109, "axis_u: 2, axis_r: 3, sign_u: -1, buttons: 2"), tick());
   w.initialize();
   s.initialize();
@@ -389,7 +390,7 @@ TEST(DdsObstacleReader, SlotsAbsentSlotsAndRejections) {
 }
 
 TEST(DdsObstacleWriter, RoundTripWithMargin) {
-  BlockHarness w("dds.obstacle_writer", params(111, "margin: 0.5"), {.period = 0.01, .input_widths = {{"obstacles", 10}}});
+  BlockHarness w("dds.obstacle_writer", params(111, "margin: 0.5"), tick({{"obstacles", 10}}));
   BlockHarness r("dds.obstacle_reader", params(111, "capacity: 2, margin: 0.5"), tick());
   w.initialize();
   r.initialize();
@@ -409,8 +410,8 @@ TEST(DdsObstacleWriter, RoundTripWithMargin) {
 // ---- velocity command -----------------------------------------------------------------------------------------
 
 TEST(DdsCmdVelWriter, GateNonFiniteSaturationAndZeroAtTerminate) {
-  BlockHarness b("dds.cmd_vel_writer", params(112, "max_u: 1.0, max_r: 1.0"),
-                 {.period = 0.01, .input_widths = {{"stop", 2}}});
+  BlockHarness b("dds.cmd_vel_writer", params(112, "max_u: 1.0, max_r: 1.0, stop_width: 2"),
+                 tick());
   const auto p = participant(112);  // keep it: the reader's entities would otherwise outlive the pool's entry
   Reader<m::Twist> r(*p, "cmd_vel");
   b.initialize();
@@ -481,7 +482,7 @@ TEST(DdsCmdVelReader, TimeoutZeroesTheCommandAndRejectsNaN) {
 // ---- telemetry and force feedback -----------------------------------------------------------------------------
 
 TEST(DdsTelemetry, WriterToReaderWithFlags) {
-  BlockHarness w("dds.telemetry_writer", params(114), {.period = 0.01, .input_widths = {{"rejected", 2}}});
+  BlockHarness w("dds.telemetry_writer", params(114, "rejected_width: 2"), tick());
   BlockHarness r("dds.telemetry_reader", params(114), tick());
   w.initialize();
   r.initialize();

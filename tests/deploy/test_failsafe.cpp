@@ -182,7 +182,7 @@ TEST(FailsafeConditionLog, EventsAndTime) {
 // ---- the simulation blocks ------------------------------------------------------------------------------------
 
 TEST(CommandGateBlock, ZeroOnStopAndNonFiniteClampOtherwise) {
-  BlockHarness b("failsafe.command_gate", "{max_u: 1.0, max_r: 0.5}", {.period = 0.01, .input_widths = {{"stop", 2}}});
+  BlockHarness b("failsafe.command_gate", "{max_u: 1.0, max_r: 0.5, stop_width: 2}", tick());
   b.initialize();
   b.set_input("u", {0.6, 0.9});
   b.set_input("stop", {0, 0});

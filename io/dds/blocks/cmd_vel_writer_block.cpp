@@ -25,7 +25,7 @@ class CmdVelWriterBlock final : public Block {
         shutdown_repeats_(static_cast<int>(p.integer("shutdown_repeats"))),
         prefix_(metric_prefix(topic_)) {
     u_ = d.input("u", 2, "the command [u (m/s), r (rad/s)]");
-    stop_ = d.optional_input("stop", kInheritedWidth,
+    stop_ = d.optional_input("stop", static_cast<int>(p.integer("stop_width")),
                              "stop requests, one per element (non-zero or NaN: send zero); unconnected: none");
     command_ = d.output("command", 2, "what was sent [u, r]");
     stopped_ = d.output("stopped", 1, "1 while the command is forced to zero (a stop request or a bad command)");
@@ -130,6 +130,8 @@ class CmdVelWriterBlock final : public Block {
 
 BlockType cmd_vel_writer_type() {
   std::vector<ParamSpec> params = endpoint_params("cmd_vel", "default", "the base's velocity command");
+  params.push_back(param::integer("stop_width", 1, "width of the stop input (one element per stop reason)")
+                       .in(Interval::closed(1, 32)));
   params.push_back(param::choice("message", "twist", {"twist", "twist_stamped"},
                                  "geometry_msgs/Twist, or TwistStamped (ROS 2 Jazzy diff_drive_controller)"));
   params.push_back(param::text("frame_id", "base_link", "header.frame_id of TwistStamped"));

@@ -28,13 +28,14 @@ class JoyWriterBlock final : public Block {
     for (const char* s : {"sign_u", "sign_r"})
       if (std::abs(p.real(s)) != 1.0) throw ParamError(s, "a sign is +1 or -1");
     stick_ = d.input("stick", 2, "stick position [u_joy, r_joy] in [-1, 1]");
-    buttons_ = d.optional_input("buttons", kInheritedWidth, "buttons (non-zero: pressed); unconnected: none");
+    buttons_ = d.optional_input("buttons", static_cast<int>(p.integer("buttons")),
+                                "buttons (non-zero: pressed); unconnected: all released");
     sent_ = d.output("sent", 1, "1 when this hit published, 0 when the stick was not finite (nothing sent)");
   }
 
   void initialize() override {
     writer_.open(settings_, topic_, qos_);
-    const uint32_t nb = connected(buttons_) ? static_cast<uint32_t>(width(buttons_)) : 0u;
+    const uint32_t nb = static_cast<uint32_t>(width(buttons_));
     seq_resize(joy_->axes, static_cast<uint32_t>(n_axes_));
     seq_resize(joy_->buttons, nb);
     out(sent_)[0] = 0.0;
@@ -50,10 +51,8 @@ class JoyWriterBlock final : public Block {
     stamp_header(joy_->header, frame_id_);
     joy_->axes._buffer[axis_u_] = static_cast<float>(sign_u_ * std::clamp(s[0], -1.0, 1.0));
     joy_->axes._buffer[axis_r_] = static_cast<float>(sign_r_ * std::clamp(s[1], -1.0, 1.0));
-    if (connected(buttons_)) {
-      const auto b = in(buttons_);
-      for (int i = 0; i < b.size(); ++i) joy_->buttons._buffer[i] = b[i] != 0.0 ? 1 : 0;
-    }
+    const auto b = in(buttons_);  // zeros when unconnected
+    for (int i = 0; i < b.size(); ++i) joy_->buttons._buffer[i] = b[i] != 0.0 ? 1 : 0;
     out(sent_)[0] = writer_.write(joy_) ? 1.0 : 0.0;
   }
 
@@ -84,6 +83,8 @@ BlockType joy_writer_type() {
   params.push_back(param::integer("axis_r", 1, "index of the roll (yaw rate) axis").in(Interval::closed(0, 63)));
   params.push_back(param::real("sign_u", 1.0, "", "+1 or -1"));
   params.push_back(param::real("sign_r", 1.0, "", "+1 or -1"));
+  params.push_back(param::integer("buttons", 1, "length of Joy.buttons (the width of the buttons input)")
+                       .in(Interval::closed(1, 64)));
   params.push_back(param::text("frame_id", "operator_stick", "header.frame_id"));
   return {"dds.joy_writer",
           "The operator's stick as sensor_msgs/Joy on rt/joy.",

@@ -25,12 +25,15 @@ class ObstacleWriterBlock final : public Block {
     count_ = d.output("count", 1, "obstacles in the last message sent (-1: not sent)");
   }
 
-  void initialize() override {
+  void check() const override {
     if (width(obstacles_) % 5 != 0)
-      throw std::runtime_error("dds.obstacle_writer: the obstacles input must have 5 elements per slot, has " +
-                               std::to_string(width(obstacles_)));
+      throw std::invalid_argument("the obstacles input must have 5 elements per slot, has " +
+                                  std::to_string(width(obstacles_)));
     if (width(obstacles_) / 5 > static_cast<int>(msg::kMaxObstacles))
-      throw std::runtime_error("dds.obstacle_writer: more than 64 slots");
+      throw std::invalid_argument("at most 64 obstacle slots (ObstacleArray's bound)");
+  }
+
+  void initialize() override {
     writer_.open(settings_, topic_, qos_);
     seq_reserve(msg_->obstacles, static_cast<std::uint32_t>(width(obstacles_) / 5));
     out(count_)[0] = -1.0;

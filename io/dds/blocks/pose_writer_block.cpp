@@ -22,7 +22,8 @@ class PoseWriterBlock final : public Block {
         child_frame_id_(p.text("child_frame_id")),
         prefix_(metric_prefix(topic_)) {
     pose_ = d.input("pose", 3, "[x (m), y (m), psi (rad)]");
-    valid_ = d.optional_input("valid", 1, "publish only while non-zero (e.g. 1 - pose.stale); unconnected: always");
+    stale_ = d.optional_input("stale", 1, "publish only while zero (e.g. pose.stale of sensors.pose_assembly); "
+                                             "unconnected: always");
     sent_ = d.output("sent", 1, "1 when this hit published");
   }
 
@@ -36,7 +37,7 @@ class PoseWriterBlock final : public Block {
 
   void output(const Tick&) override {
     const auto p = in<3>(pose_);
-    const bool valid = !connected(valid_) || in_scalar(valid_) != 0.0;
+    const bool valid = !connected(stale_) || in_scalar(stale_) == 0.0;
     if (!valid || !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
       if (valid) ++skipped_;
       out(sent_)[0] = 0.0;
@@ -86,7 +87,7 @@ class PoseWriterBlock final : public Block {
   BlockWriter<msg::Odometry> odom_writer_;
   msg::Odometry odom_{};
   std::uint64_t skipped_ = 0;
-  InputPort pose_, valid_;
+  InputPort pose_, stale_;
   OutputPort sent_;
 };
 
@@ -97,7 +98,7 @@ BlockType pose_writer_type() {
   params.push_back(param::text("child_frame_id", "base_link", "Odometry.child_frame_id"));
   return {"dds.pose_writer",
           "A pose [x, y, psi] as PoseStamped (rt/pose) or Odometry over DDS.",
-          "Each hit (while `valid` is non-zero) publishes position (x, y, 0) and the yaw quaternion (0, 0, "
+          "Each hit (while `stale` is zero) publishes position (x, y, 0) and the yaw quaternion (0, 0, "
           "sin(psi/2), cos(psi/2)), stamped with the ROS time. A non-finite pose is not sent (counted).",
           std::move(params), factory_of<PoseWriterBlock>()};
 }

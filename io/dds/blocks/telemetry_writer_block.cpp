@@ -39,7 +39,7 @@ class TelemetryWriterBlock final : public Block {
     obstacles_stale_ = opt("obstacles_stale", 1, "obstacles stale (dds.obstacle_reader.stale)");
     released_ = opt("released", 1, "human input released by the fail-safe (dds.remote_stick.released)");
     stopped_ = opt("stopped", 1, "zero command forced (dds.cmd_vel_writer.stopped)");
-    rejected_ = d.optional_input("rejected", kInheritedWidth,
+    rejected_ = d.optional_input("rejected", static_cast<int>(p.integer("rejected_width")),
                                  "rejected-message counters of the readers (summed), e.g. a math.mux of their "
                                  "`rejected` outputs");
     flags_ = d.output("flags", 1, "the watchdog_flags sent (bits: 1 pose stale, 2 joy stale, 4 obstacles stale, 8 "
@@ -165,6 +165,7 @@ class TelemetryWriterBlock final : public Block {
 BlockType telemetry_writer_type() {
   std::vector<ParamSpec> params =
       endpoint_params("trellis/telemetry", "default", "controller telemetry (SharedControlTelemetry)");
+  params.push_back(param::integer("rejected_width", 1, "width of the rejected input").in(Interval::closed(1, 64)));
   params.push_back(param::integer("decimation", 1, "publish every n-th hit").in(Interval::closed(1, 1000000)));
   params.push_back(param::text("frame_id", "map", "header.frame_id"));
   return {"dds.telemetry_writer",

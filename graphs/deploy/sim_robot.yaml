@@ -1,0 +1,35 @@
+# The simulated robot behind DDS, standing in for the Husky: the world of the field experiment (graphs/exp8.yaml:
+# the unicycle plant with its disturbance, the RTK GNSS and IMU models, the localisation, the obstacles) without
+# the controller and the operator. It takes the velocity command from rt/cmd_vel (with a 0.5 s command timeout,
+# as the Husky's base controller has), publishes the localised pose on rt/pose at the localisation's 10 Hz (only
+# while it is not stale) and the obstacles on rt/obstacles at 10 Hz.
+#   trellis deploy graphs/deploy/sim_robot.yaml -o out/sim_robot
+name: sim_robot
+description: The field experiment's plant, sensors and obstacles behind DDS (cmd_vel in; pose and obstacles out).
+base: ../exp8.yaml
+remove: [controller, stick, operator, truth]
+clock: {duration: forever}
+blocks:
+  cmd_vel:
+    type: dds.cmd_vel_reader
+    sample_time: 0.01
+    params: {topic: cmd_vel, deadline: 0.5}
+  pose_out:
+    type: dds.pose_writer
+    params: {topic: pose, frame_id: map}
+  obstacles_out:
+    type: dds.obstacle_writer
+    sample_time: 0.1
+    params: {topic: obstacles, margin: 0.5}
+  wall:
+    type: io.monotonic_clock
+    sample_time: 0.01
+wires:
+  - cmd_vel.u -> robot.u
+  - pose.pose -> pose_out.pose
+  - pose.stale -> pose_out.stale
+  - obstacles.obstacles -> obstacles_out.obstacles
+log:
+  period: 0.01
+  signals: [wall.t, robot.pose, pose.pose, pose.stale, cmd_vel.u, cmd_vel.valid, cmd_vel.age, cmd_vel.rejected,
+            obstacles_out.count]

@@ -1,0 +1,67 @@
+# A stand-in for graphs/exp8.yaml with the same block names and ports (robot, gnss, imu, pose, disturbance,
+# stick, operator, obstacles, controller): the orchard mission on the LIDO serpentine, an operator stop from
+# 6 s to 10 s, RTK GNSS and IMU models, and two cones in the fourth aisle (far from the first 20 s of the mission:
+# with the shared controller's CBF defaults, lido.yaml's Obs1 across the first tree line captures the robot near
+# x = 8 m, which would make this test about the CBF instead of the deployment). The deployment tests bind it exactly as
+# graphs/deploy/*.yaml bind graphs/exp8.yaml, so the binding is tested independently of the experiment graph.
+name: field_base
+description: Orchard mission with operator stop (stand-in for the field experiment 8 graph).
+clock: {base_period: 0.005, duration: 60}
+solver: {type: cvode, method: bdf}
+seed: 8
+blocks:
+  robot:
+    type: plant.unicycle
+    params: {initial_pose: [0, 0, 0]}
+  disturbance:
+    type: sources.disturbance
+    params: {C_d: 0.01}
+  gnss:
+    type: sensors.gnss
+    params: {lever_arm: [0.2, 0.0]}
+  imu:
+    type: sensors.imu_heading
+  pose:
+    type: sensors.pose_assembly
+    params: {lever_arm: [0.2, 0.0]}
+  stick:
+    type: hmi.stick
+  operator:
+    type: hmi.scripted_operator
+    params:
+      timeline:
+        - {t_start: 6, t_end: 10, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop
+  obstacles:
+    type: sources.obstacles
+    params: {static: [[12, 8.1, 0.6], [20, 8.1, 0.6]], capacity: 4}   # in the fourth aisle, two slots empty
+  truth:                         # ground-truth tracking error (simulation only)
+    type: monitor.tracking_error
+  controller:
+    include: ../../../graphs/subsystems/shared_controller.yaml
+    params:
+      tracker/reference.file: ../../../graphs/orchards/lido_serpentine.csv
+wires:
+  - disturbance.d -> robot.d
+  - robot.pose -> gnss.pose, imu.pose
+  - "robot.pose[0:2] -> truth.position"
+  - "controller.pose_d[0:2] -> truth.reference"
+  - gnss.position -> pose.gnss_position
+  - gnss.stamp -> pose.gnss_stamp
+  - gnss.valid -> pose.gnss_valid
+  - imu.heading -> pose.heading
+  - imu.stamp -> pose.imu_stamp
+  - imu.valid -> pose.imu_valid
+  - pose.pose -> controller.pose
+  - obstacles.obstacles -> controller.obstacles
+  - stick.stick -> controller.stick
+  - controller.mapped -> stick.target
+  - operator.hand -> stick.hand
+  - controller.u -> robot.u
+log:
+  period: 0.01
+  signals: [robot.pose, pose.pose, pose.stale, stick.stick, controller.u, controller.u_a, controller.mapped,
+            controller.e_xy, controller.lambda, controller.epsilon, controller.weights, controller.cbf_active,
+            controller.clearance, truth.e_xy]
+metrics:
+  e_xy_max: {signal: "controller.e_xy[0]", reduce: max, from: 2}
+  e_xy_rms: {signal: "controller.e_xy[0]", reduce: rms, from: 2}
