@@ -100,7 +100,7 @@ class Loader {
                   const std::string& prefix, bool top, Exports* exports);
   void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
   void erase_blocks(const std::string& name, bool keep_wires_to_name);
-  std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at);
+  std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what);
   void parse_blocks(const YAML::Node& blocks, const std::string& file, const std::string& base_dir,
                     const std::string& prefix);
   void parse_include(const std::string& name, const YAML::Node& spec, const std::string& file,
@@ -173,7 +173,7 @@ void Loader::load_base(const YAML::Node& root, const std::string& file, const st
     sink_.error(at, "base cycle: '" + key + "' is already being loaded");
     return;
   }
-  const auto base_root = read_yaml(path.string(), at);
+  const auto base_root = read_yaml(path.string(), at, "base graph");
   if (!base_root) return;
   g_.files_read.push_back(key);
   include_stack_.push_back(key);
@@ -216,10 +216,10 @@ void Loader::erase_blocks(const std::string& name, bool keep_wires_to_name) {
   }
 }
 
-std::optional<YAML::Node> Loader::read_yaml(const std::string& path, const SourceLoc& referenced_at) {
+std::optional<YAML::Node> Loader::read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what) {
   std::ifstream in(path);
   if (!in) {
-    sink_.error(referenced_at, "cannot read '" + path + "'");
+    sink_.error(referenced_at, std::string("cannot read ") + what + " '" + path + "'");
     return std::nullopt;
   }
   std::stringstream text;
@@ -322,20 +322,9 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
     sink_.error(include_loc, "include cycle: " + chain + key);
     return;
   }
-  std::ifstream in(path);
-  if (!in) {
-    sink_.error(include_loc, "cannot read included file '" + path.string() + "'");
-    return;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    sink_.error({path.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-    return;
-  }
+  const auto loaded = read_yaml(path.string(), include_loc, "included file");
+  if (!loaded) return;
+  const YAML::Node root = *loaded;
   g_.files_read.push_back(key);
   include_stack_.push_back(key);
   const std::string inner_prefix = prefix + name + "/";
@@ -711,20 +700,9 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value) {
 }
 
 void Loader::apply_override_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    sink_.error({path, 0, 0}, "cannot read parameter file '" + path + "'");
-    return;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    sink_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-    return;
-  }
+  const auto loaded = read_yaml(path, {path, 0, 0}, "parameter file");
+  if (!loaded) return;
+  const YAML::Node root = *loaded;
   g_.files_read.push_back(fs::weakly_canonical(path).string());
   if (root.IsNull()) return;
   if (!root.IsMap()) {

@@ -9,6 +9,9 @@ function(trellis_test name)
                        PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+# Link it to count heap allocations (it interposes the C allocator): tests/support/allocation_counter.h.
+add_library(trellis_allocation_counter OBJECT support/allocation_counter.cpp)
+
 # TRELLIS_TEST_DIRS limits the build to some tests/ subfolders (e.g. "runtime;blocks") while working on them.
 set(TRELLIS_TEST_DIRS "" CACHE STRING "Only these tests/ subfolders (empty: all)")
 file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -17,7 +20,7 @@ foreach(dir IN LISTS _test_dirs)
   if(TRELLIS_TEST_DIRS AND NOT _name IN_LIST TRELLIS_TEST_DIRS)
     continue()
   endif()
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT _name STREQUAL "support")
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -54,20 +54,14 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "-o" || a == "--output") {
-      const char* v = value("-o");
+    if (a == "-o" || a == "--output" || a == "--set" || a == "-s" || a == "-p" || a == "--params") {
+      const char* v = value(a.c_str());
       if (!v) return kUsage;
-      options.output = v;
-    } else if (a == "--set" || a == "-s") {
-      const char* v = value("--set");
-      if (!v) return kUsage;
-      options.load.sets.push_back(v);
+      if (a == "-o" || a == "--output") options.output = v;
+      else if (a == "-p" || a == "--params") options.load.override_files.push_back(v);
+      else options.load.sets.push_back(v);
     } else if (a.rfind("--set=", 0) == 0) {
       options.load.sets.push_back(a.substr(6));
-    } else if (a == "-p" || a == "--params") {
-      const char* v = value("-p");
-      if (!v) return kUsage;
-      options.load.override_files.push_back(v);
     } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
       const char* v = value(a.c_str());
       if (!v) return kUsage;

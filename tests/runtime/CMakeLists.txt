@@ -3,8 +3,8 @@ trellis_test(runtime_tests
           test_support_blocks.cpp test_realtime_executor.cpp
   LIBS trellis_runtime trellis_blocks)
 
-# Replaces the global operator new to count allocations, so it is a binary of its own.
-trellis_test(runtime_allocation_tests SOURCES test_allocations.cpp LIBS trellis_runtime trellis_blocks)
+# Counts allocations (it interposes the C allocator), so it is a binary of its own.
+trellis_test(runtime_allocation_tests SOURCES test_allocations.cpp LIBS trellis_runtime trellis_blocks trellis_allocation_counter)
 
 trellis_test(cli_tests SOURCES test_cli.cpp LIBS trellis_runtime)
 target_compile_definitions(cli_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")

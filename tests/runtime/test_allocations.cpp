@@ -1,5 +1,4 @@
-// The stepping loop allocates no heap memory after initialisation. This binary interposes the C allocator
-// (which operator new, Eigen, yaml-cpp and SUNDIALS all end in) and counts calls while ticks run.
+// The stepping loop allocates no heap memory after initialisation (tests/support/allocation_counter.h counts).
 
 #include <gtest/gtest.h>
 
@@ -7,37 +6,11 @@
 #include <filesystem>
 
 #include "runtime/compiled_graph.h"
+#include "tests/support/allocation_counter.h"
 #include "runtime/metrics.h"
 #include "runtime/signal_log.h"
 #include "runtime/simulator.h"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  if (counting) ++allocations;
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
 
 namespace trellis {
 namespace {
@@ -110,12 +83,11 @@ TEST_P(Allocations, TenThousandTicksOfATwentyBlockGraphAllocateNothing) {
   sim.initialize();
   ASSERT_TRUE(sim.step());  // the first step: solver start-up
 
-  allocations = 0;
-  counting = true;
   int ticks = 0;
-  for (; ticks < 10000 && sim.step(); ++ticks) {
-  }
-  counting = false;
+  const long allocations = testing::count_allocations([&] {
+    for (; ticks < 10000 && sim.step(); ++ticks) {
+    }
+  });
   EXPECT_EQ(ticks, 10000);
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(sim.integrator_stats().resets, 100);  // the continuous solver really was restarted in the loop
@@ -127,12 +99,12 @@ INSTANTIATE_TEST_SUITE_P(EverySolver, Allocations,
 void* volatile kept = nullptr;  // volatile, so that the compiler cannot elide the allocations below
 
 TEST(AllocationCounter, SeesAllocations) {
-  allocations = 0;
-  counting = true;
-  kept = ::operator new(64);
-  void* c = kept;
-  kept = std::malloc(64);
-  counting = false;
+  void* c = nullptr;
+  const long allocations = testing::count_allocations([&] {
+    kept = ::operator new(64);
+    c = kept;
+    kept = std::malloc(64);
+  });
   ::operator delete(c);
   std::free(kept);
   EXPECT_EQ(allocations, 2);

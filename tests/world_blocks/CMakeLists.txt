@@ -5,5 +5,5 @@ trellis_test(world_blocks_tests
           test_world_graphs.cpp
   LIBS trellis_runtime trellis_blocks)
 
-# Interposes the C allocator to count allocations, so it is a binary of its own.
-trellis_test(world_blocks_allocation_tests SOURCES test_world_allocations.cpp LIBS trellis_runtime trellis_blocks)
+# Counts allocations (it interposes the C allocator), so it is a binary of its own.
+trellis_test(world_blocks_allocation_tests SOURCES test_world_allocations.cpp LIBS trellis_runtime trellis_blocks trellis_allocation_counter)

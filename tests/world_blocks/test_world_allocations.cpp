@@ -6,35 +6,9 @@
 #include <cstddef>
 
 #include "runtime/compiled_graph.h"
+#include "tests/support/allocation_counter.h"
 #include "runtime/simulator.h"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  if (counting) ++allocations;
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
 
 namespace trellis {
 namespace {
@@ -81,12 +55,11 @@ TEST(WorldAllocations, TwentyThousandTicksOfEveryWorldBlockAllocateNothing) {
   Simulator sim(*graph);
   sim.initialize();
   ASSERT_TRUE(sim.step());
-  allocations = 0;
-  counting = true;
   int ticks = 0;
-  for (; ticks < 19999 && sim.step(); ++ticks) {
-  }
-  counting = false;
+  const long allocations = testing::count_allocations([&] {
+    for (; ticks < 19999 && sim.step(); ++ticks) {
+    }
+  });
   EXPECT_EQ(ticks, 19999);
   EXPECT_EQ(allocations, 0);
 }

@@ -1,0 +1,1 @@
+# Helpers shared by test binaries. Not a test folder of its own.
