@@ -12,8 +12,13 @@ trellis_test(nmpc_qp_tests SOURCES qp_test.cpp LIBS nmpc_ipopt_reference LABELS 
 trellis_test(nmpc_nlp_tests SOURCES nlp_test.cpp LIBS nmpc_ipopt_reference LABELS nmpc)
 trellis_test(nmpc_closed_loop_tests SOURCES closed_loop_test.cpp LIBS trellis_nmpc LABELS nmpc)
 trellis_test(nmpc_fallback_tests SOURCES fallback_test.cpp LIBS trellis_nmpc LABELS nmpc)
-trellis_test(nmpc_alloc_tests SOURCES alloc_test.cpp LIBS trellis_nmpc LABELS nmpc)
+trellis_test(nmpc_alloc_tests SOURCES alloc_test.cpp LIBS trellis_nmpc trellis_runtime trellis_blocks LABELS nmpc)
 
 # Benchmark (not a test): closed-loop orchard simulation, solve-time distribution. Results in docs/nmpc.md.
 add_executable(nmpc_bench bench.cpp)
 target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)
+
+# The runtime blocks control.nmpc and reference.waypoints_horizon (BlockHarness), and the NMPC subsystems and
+# experiment graphs (graphs/subsystems/nmpc_*.yaml, graphs/exp3.yaml, graphs/exp4.yaml) through the runtime.
+trellis_test(nmpc_block_tests SOURCES block_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)
+trellis_test(nmpc_graph_tests SOURCES graph_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)

@@ -8,10 +8,15 @@
 
 #include <cstddef>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <limits>
 #include <new>
 
 #include "blocks/control/nmpc/solver.h"
+#include "runtime/compiled_graph.h"
+#include "runtime/simulator.h"
 #include "tests/nmpc/sim.h"
 
 extern "C" {
@@ -205,6 +210,40 @@ TEST(NmpcAllocations, FallbackPathsAllocateNothing) {
   EXPECT_GE(fallbacks, 13);
   EXPECT_EQ(mallocs, 0);
   EXPECT_EQ(news, 0);
+}
+
+// The runtime block in a graph: the example shared controller with the NMPC shared controller swapped in (a cone
+// dead ahead: obstacle rows in the QPs; the operator's stop), 3000 ticks of the simulator, the block's output()
+// hook at every one of them. The compiler, initialize() and tick 0 are outside the window (they size the
+// solver's workspace and the timing buffers).
+TEST(NmpcAllocations, TheNmpcBlockInAGraphAllocatesNothingPerTick) {
+  std::ifstream in("graphs/examples/shared_control_line.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string from = "../subsystems/shared_controller.yaml";
+  ASSERT_NE(yaml.find(from), std::string::npos);
+  yaml.replace(yaml.find(from), from.size(), "../subsystems/nmpc_shared_controller.yaml");
+  for (const char* solver : {"solver.method=adams", "solver.type=rk4"}) {
+    LoadOptions o;
+    o.sets = {solver, "controller/tracker/nmpc.enforce_time_budget=false"};
+    auto graph = compile_graph(load_graph_text(yaml, "swap.yaml", "graphs/examples", o));
+    Simulator sim(*graph);
+    sim.initialize();
+    sim.step();
+    int ticks = 0;
+    long mallocs = -1, news = -1;
+    {
+      Window w;
+      for (; ticks < 3000 && sim.step(); ++ticks) {
+      }
+      mallocs = g_mallocs;
+      news = g_news;
+    }
+    EXPECT_EQ(ticks, 3000) << solver;  // through the stop (8-16 s) to the cone (from about 25 s)
+    EXPECT_EQ(mallocs, 0) << solver;
+    EXPECT_EQ(news, 0) << solver;
+  }
 }
 
 }  // namespace
