@@ -12,3 +12,7 @@ add_dependencies(deploy_shutdown_test trellis)
 trellis_test(deploy_launch_test SOURCES test_launch.cpp LIBS trellis_dds_blocks LABELS "deploy;dds")
 target_compile_definitions(deploy_launch_test PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(deploy_launch_test trellis)
+# The three processes on loopback for about 33 s (robot, operator station, simulated robot).
+trellis_test(deploy_field_test SOURCES test_field.cpp LIBS trellis_dds_blocks LABELS "deploy;dds;integration")
+target_compile_definitions(deploy_field_test PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
+add_dependencies(deploy_field_test trellis)
