@@ -22,3 +22,8 @@ target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)
 # experiment graphs (graphs/subsystems/nmpc_*.yaml, graphs/exp3.yaml, graphs/exp4.yaml) through the runtime.
 trellis_test(nmpc_block_tests SOURCES block_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)
 trellis_test(nmpc_graph_tests SOURCES graph_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)
+
+# Benchmark (not a test): compute per control tick of a graph's controller blocks (docs/paper.md, "Lyapunov versus
+# NMPC").
+add_executable(nmpc_controller_bench controller_bench.cpp)
+target_link_libraries(nmpc_controller_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)

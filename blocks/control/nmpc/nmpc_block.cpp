@@ -92,6 +92,7 @@ class NmpcBlock final : public Block {
   NmpcBlock(const Params& p, Declarations& d)
       : params_(params_of(p)),
         budget_us_(1e6 * p.real("time_budget")),
+        prefix_(p.text("metrics_prefix")),
         capacity_(static_cast<std::size_t>(p.integer("timing_capacity"))) {
     problem_ = std::make_unique<nmpc::Problem>();
     wall_us_.assign(capacity_, 0.0f);
@@ -202,6 +203,7 @@ class NmpcBlock final : public Block {
 
   void report(MetricsReport& m) const override {
     if (!solver_) return;
+    auto set = [&](const char* name, MetricsReport::Value v) { m.set(prefix_ + name, std::move(v)); };
     const nmpc::Counters& c = solver_->counters();
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(calls_), capacity_);
     std::vector<float> wall(wall_us_.begin(), wall_us_.begin() + static_cast<std::ptrdiff_t>(n));
@@ -213,36 +215,36 @@ class NmpcBlock final : public Block {
         cpu_rows.push_back(cpu_us_[i]);
       }
     }
-    m.set("solve_time_us_median", percentile(wall, 0.5));
-    m.set("solve_time_us_p99", percentile(wall, 0.99));
-    m.set("solver_failures", static_cast<std::int64_t>(c.fallbacks));
-    m.set("nmpc_calls", static_cast<std::int64_t>(c.solves));
-    m.set("nmpc_solve_time_us_max", max_wall_us_);
-    m.set("nmpc_solve_time_us_mean", calls_ > 0 ? sum_wall_us_ / static_cast<double>(calls_) : 0.0);
-    m.set("nmpc_solve_cpu_us_median", percentile(cpu, 0.5));
-    m.set("nmpc_solve_cpu_us_p99", percentile(cpu, 0.99));
-    m.set("nmpc_solve_cpu_us_max", max_cpu_us_);
-    m.set("nmpc_calls_with_obstacle_rows", static_cast<std::int64_t>(wall_rows.size()));
-    m.set("nmpc_solve_time_us_median_obstacle_rows", percentile(wall_rows, 0.5));
-    m.set("nmpc_solve_time_us_p99_obstacle_rows", percentile(wall_rows, 0.99));
-    m.set("nmpc_solve_cpu_us_median_obstacle_rows", percentile(cpu_rows, 0.5));
-    m.set("nmpc_solve_cpu_us_p99_obstacle_rows", percentile(cpu_rows, 0.99));
-    m.set("nmpc_timing_samples", static_cast<std::int64_t>(n));
-    m.set("nmpc_calls_over_time_budget", static_cast<std::int64_t>(over_budget_));
-    m.set("nmpc_solved", static_cast<std::int64_t>(c.solved));
-    m.set("nmpc_max_iterations", static_cast<std::int64_t>(c.max_iterations));
-    m.set("nmpc_timeouts", static_cast<std::int64_t>(c.timeouts));
-    m.set("nmpc_line_search_failures", static_cast<std::int64_t>(c.line_search_failures));
-    m.set("nmpc_qp_failures", static_cast<std::int64_t>(c.qp_failures));
-    m.set("nmpc_invalid_inputs", static_cast<std::int64_t>(c.invalid_inputs));
-    m.set("nmpc_fallbacks_shifted", static_cast<std::int64_t>(c.fallbacks_shifted));
-    m.set("nmpc_fallbacks_stop", static_cast<std::int64_t>(c.fallbacks_stop));
-    m.set("nmpc_sqp_iterations_mean", calls_ > 0 ? static_cast<double>(sum_sqp_) / static_cast<double>(calls_) : 0.0);
-    m.set("nmpc_sqp_iterations_max", static_cast<std::int64_t>(max_sqp_));
-    m.set("nmpc_qp_iterations_mean", calls_ > 0 ? static_cast<double>(sum_qp_) / static_cast<double>(calls_) : 0.0);
-    m.set("nmpc_qp_iterations_max", static_cast<std::int64_t>(max_qp_));
-    m.set("nmpc_obstacle_rows_max", static_cast<std::int64_t>(max_rows_));
-    m.set("nmpc_predicted_clearance_deficit_max_m", max_violation_);
+    set("solve_time_us_median", percentile(wall, 0.5));
+    set("solve_time_us_p99", percentile(wall, 0.99));
+    set("solver_failures", static_cast<std::int64_t>(c.fallbacks));
+    set("nmpc_calls", static_cast<std::int64_t>(c.solves));
+    set("nmpc_solve_time_us_max", max_wall_us_);
+    set("nmpc_solve_time_us_mean", calls_ > 0 ? sum_wall_us_ / static_cast<double>(calls_) : 0.0);
+    set("nmpc_solve_cpu_us_median", percentile(cpu, 0.5));
+    set("nmpc_solve_cpu_us_p99", percentile(cpu, 0.99));
+    set("nmpc_solve_cpu_us_max", max_cpu_us_);
+    set("nmpc_calls_with_obstacle_rows", static_cast<std::int64_t>(wall_rows.size()));
+    set("nmpc_solve_time_us_median_obstacle_rows", percentile(wall_rows, 0.5));
+    set("nmpc_solve_time_us_p99_obstacle_rows", percentile(wall_rows, 0.99));
+    set("nmpc_solve_cpu_us_median_obstacle_rows", percentile(cpu_rows, 0.5));
+    set("nmpc_solve_cpu_us_p99_obstacle_rows", percentile(cpu_rows, 0.99));
+    set("nmpc_timing_samples", static_cast<std::int64_t>(n));
+    set("nmpc_calls_over_time_budget", static_cast<std::int64_t>(over_budget_));
+    set("nmpc_solved", static_cast<std::int64_t>(c.solved));
+    set("nmpc_max_iterations", static_cast<std::int64_t>(c.max_iterations));
+    set("nmpc_timeouts", static_cast<std::int64_t>(c.timeouts));
+    set("nmpc_line_search_failures", static_cast<std::int64_t>(c.line_search_failures));
+    set("nmpc_qp_failures", static_cast<std::int64_t>(c.qp_failures));
+    set("nmpc_invalid_inputs", static_cast<std::int64_t>(c.invalid_inputs));
+    set("nmpc_fallbacks_shifted", static_cast<std::int64_t>(c.fallbacks_shifted));
+    set("nmpc_fallbacks_stop", static_cast<std::int64_t>(c.fallbacks_stop));
+    set("nmpc_sqp_iterations_mean", calls_ > 0 ? static_cast<double>(sum_sqp_) / static_cast<double>(calls_) : 0.0);
+    set("nmpc_sqp_iterations_max", static_cast<std::int64_t>(max_sqp_));
+    set("nmpc_qp_iterations_mean", calls_ > 0 ? static_cast<double>(sum_qp_) / static_cast<double>(calls_) : 0.0);
+    set("nmpc_qp_iterations_max", static_cast<std::int64_t>(max_qp_));
+    set("nmpc_obstacle_rows_max", static_cast<std::int64_t>(max_rows_));
+    set("nmpc_predicted_clearance_deficit_max_m", max_violation_);
   }
 
  private:
@@ -312,6 +314,7 @@ class NmpcBlock final : public Block {
   Eigen::Vector2d u_prev_ = Eigen::Vector2d::Zero();
 
   double budget_us_;
+  std::string prefix_;
   std::size_t capacity_;
   std::vector<float> wall_us_, cpu_us_;
   std::vector<std::uint8_t> rows_;
@@ -376,6 +379,9 @@ BlockType nmpc_type() {
                      "per-call solve times kept for the medians of metrics.json (preallocated; beyond it the most "
                      "recent calls are kept)")
           .in(Interval::closed(1, 100000000)),
+      param::text("metrics_prefix", "",
+                  "prepended to the names this block reports in metrics.json (a graph with two NMPC blocks gives "
+                  "one of them a prefix; metric names are not per block)"),
   };
   return {"control.nmpc",
           "NMPC trajectory tracker with obstacle constraints (Sec. IV-E, Eqs. (44)-(46), Table II).",
