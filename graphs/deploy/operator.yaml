@@ -8,7 +8,7 @@
 name: operator
 description: "Operator station (scripted operator and stick model on loopback): Joy out, force-feedback target in."
 base: ../exp8.yaml
-remove: [robot, gnss, imu, pose, disturbance, obstacles, controller, truth]
+remove: [robot, gnss, imu, pose, disturbance, obstacles, controller, tracking, rows, clearance, limits]
 clock: {base_period: 0.01, duration: forever}
 blocks:
   feedback:

@@ -7,7 +7,8 @@
 #   obstacles  sources.obstacles     -> dds.obstacle_reader  trellis_msgs/ObstacleArray on rt/obstacles
 # pose, stick and obstacles keep their names and ports, so the experiment's wires to the controller stay
 # (replacement by name). The plant is removed and its writer re-added under the same name with one wire, so that
-# the experiment's logs and plots of the true pose (which the robot cannot know) go with it.
+# the experiment's logs and plots of the true pose (which the robot cannot know) go with it; the monitors that
+# watched the true pose (tracking, rows, clearance) are rewired to the measured pose.
 #
 # Fail-safes (docs/deploy.md): the velocity writer sends zero while any element of its stop input is set:
 #   bit 0 pose older than 0.3 s, bit 1 joystick stop request, bit 2 obstacles older than 0.5 s;
@@ -18,7 +19,7 @@
 name: robot
 description: Field experiment controller on the robot, bound to DDS (cmd_vel, pose, joy, obstacles, telemetry).
 base: ../exp8.yaml
-remove: [robot, gnss, imu, disturbance, operator, truth]
+remove: [robot, gnss, imu, disturbance, operator]
 clock: {base_period: 0.01, duration: forever}
 blocks:
   robot:
@@ -46,6 +47,9 @@ blocks:
     type: io.monotonic_clock
 wires:
   - controller.u -> robot.u
+  # The experiment's monitors watched the true pose; on the robot they watch the measured one.
+  - pose.pose -> rows.pose
+  - pose.pose[0:2] -> tracking.position, clearance.position
   - pose.stale -> stop.u1
   - stick.stop -> stop.u2
   - obstacles.stale -> stop.u3

@@ -7,7 +7,7 @@
 name: sim_robot
 description: The field experiment's plant, sensors and obstacles behind DDS (cmd_vel in; pose and obstacles out).
 base: ../exp8.yaml
-remove: [controller, stick, operator, truth]
+remove: [controller, stick, operator, tracking, limits]   # tracking and limits watch the controller
 clock: {duration: forever}
 blocks:
   cmd_vel:
@@ -32,4 +32,4 @@ wires:
 log:
   period: 0.01
   signals: [wall.t, robot.pose, pose.pose, pose.stale, cmd_vel.u, cmd_vel.valid, cmd_vel.age, cmd_vel.rejected,
-            obstacles_out.count]
+            obstacles_out.count, rows.clearance, rows.crossings, clearance.clearance]

@@ -49,3 +49,10 @@ add_library(trellis_dds_blocks OBJECT ${_trellis_dds_block_sources})
 target_link_libraries(trellis_dds_blocks PUBLIC trellis_dds trellis_runtime trellis_laws PRIVATE trellis_warnings)
 # Lets code linked with the blocks (the CLI's `trellis launch`) know that DDS is built.
 target_compile_definitions(trellis_dds_blocks INTERFACE TRELLIS_HAVE_DDS_BLOCKS=1)
+
+# Joystick-to-velocity-command latency through DDS and the runtime, two processes on loopback (a benchmark, not a
+# test): docs/performance.md, "Deployment".
+if(TRELLIS_BUILD_BENCH)
+  add_executable(trellis_deploy_latency_bench bench/deploy_latency_bench.cpp)
+  target_link_libraries(trellis_deploy_latency_bench PRIVATE trellis_dds_blocks trellis_blocks trellis_warnings)
+endif()

@@ -34,17 +34,25 @@ blocks:
   obstacles:
     type: sources.obstacles
     params: {static: [[12, 8.1, 0.6], [20, 8.1, 0.6]], capacity: 4}   # in the fourth aisle, two slots empty
-  truth:                         # ground-truth tracking error (simulation only)
+  tracking:                      # the experiment graphs' monitors (graphs/exp1a.yaml), on the true pose
     type: monitor.tracking_error
+  rows:
+    type: monitor.tree_rows
+    params: {scene: ../../../graphs/orchards/lido_rows.yaml}
+  clearance:
+    type: monitor.obstacle_distance
+  limits:
+    type: monitor.limits
   controller:
     include: ../../../graphs/subsystems/shared_controller.yaml
     params:
       tracker/reference.file: ../../../graphs/orchards/lido_serpentine.csv
 wires:
   - disturbance.d -> robot.d
-  - robot.pose -> gnss.pose, imu.pose
-  - "robot.pose[0:2] -> truth.position"
-  - "controller.pose_d[0:2] -> truth.reference"
+  - robot.pose -> gnss.pose, imu.pose, rows.pose
+  - robot.pose[0:2] -> tracking.position, clearance.position
+  - controller.pose_d[0:2] -> tracking.reference
+  - controller.cbf_active -> clearance.active
   - gnss.position -> pose.gnss_position
   - gnss.stamp -> pose.gnss_stamp
   - gnss.valid -> pose.gnss_valid
@@ -52,16 +60,19 @@ wires:
   - imu.stamp -> pose.imu_stamp
   - imu.valid -> pose.imu_valid
   - pose.pose -> controller.pose
-  - obstacles.obstacles -> controller.obstacles
+  - obstacles.obstacles -> controller.obstacles, clearance.obstacles
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
-  - controller.u -> robot.u
+  - controller.u -> robot.u, limits.u
 log:
   period: 0.01
   signals: [robot.pose, pose.pose, pose.stale, stick.stick, controller.u, controller.u_a, controller.mapped,
             controller.e_xy, controller.lambda, controller.epsilon, controller.weights, controller.cbf_active,
-            controller.clearance, truth.e_xy]
+            controller.clearance, tracking.e_xy, rows.clearance, rows.crossings]
 metrics:
-  e_xy_max: {signal: "controller.e_xy[0]", reduce: max, from: 2}
-  e_xy_rms: {signal: "controller.e_xy[0]", reduce: rms, from: 2}
+  e_xy_max: {signal: "tracking.e_xy[0]", reduce: max, from: 2}
+  e_xy_rms: {signal: "tracking.e_xy[0]", reduce: rms, from: 2}
+  min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}
+  row_crossings: {signal: "rows.crossings[0]", reduce: last}
+  limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
