@@ -19,3 +19,6 @@ add_dependencies(deploy_field_test trellis)
 trellis_test(deploy_graphs_test SOURCES test_graphs.cpp LIBS trellis_dds_blocks LABELS deploy)
 target_compile_definitions(deploy_graphs_test PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(deploy_graphs_test trellis)
+# Counts allocations per thread: its own binary (it replaces malloc for the whole process).
+trellis_test(deploy_alloc_test SOURCES test_alloc.cpp ${PROJECT_SOURCE_DIR}/io/dds/testing/alloc_counter.cpp
+             LIBS trellis_dds_blocks trellis_blocks LABELS "deploy;dds")

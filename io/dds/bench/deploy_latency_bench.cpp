@@ -17,8 +17,12 @@
 //
 //   trellis_deploy_latency_bench [--samples 20000] [--warmup 500] [--tick event|periodic] [--period-us 10000]
 //                                [--graph graphs/deploy/bench_latency.yaml] [--domain 60] [--pace-us 1000]
+//                                [--rt-priority N]
+// --rt-priority N: both processes ask for SCHED_FIFO priority N before they open DDS (so Cyclone's threads
+// inherit it), as `trellis deploy --rt-priority N` does; refused: a warning, and the default scheduler.
 // Run from the repository root. Loopback only, a discovery tag unique to the run.
 #include <dds/version.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/utsname.h>
@@ -27,6 +31,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -72,7 +77,17 @@ struct Options {
   int warmup = 500;
   int period_us = 10000;
   int pace_us = 1000;
+  int rt_priority = 0;
 };
+
+// SCHED_FIFO for this thread and the threads it creates afterwards (Cyclone's included). Returns what happened.
+std::string ask_for_fifo(int priority) {
+  if (priority <= 0) return "default scheduler";
+  sched_param p{};
+  p.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) == 0) return "SCHED_FIFO " + std::to_string(priority);
+  return std::string("default scheduler (SCHED_FIFO refused: ") + std::strerror(errno) + ")";
+}
 
 // Sequence codes 1..500 in axes[0] as k / 1000 (exact enough in float32 to round back).
 constexpr int kCodes = 500;
@@ -122,6 +137,7 @@ std::string cpu_model() {
 // ---- the operator side ----------------------------------------------------------------------------------------
 
 int run_operator(const Options& o) {
+  (void)ask_for_fifo(o.rt_priority);
   const Domain domain(o.domain, loopback_config({.discovery_tag = o.tag}));
   const Participant p(domain);
   Writer<msg::Joy> joy(p, "trellis_bench/joy", QosProfile::ros_default());
@@ -190,7 +206,8 @@ int run_robot(const Options& o, int argc, char** argv) {
   std::vector<std::string> args = {argv[0], "--role", "operator", "--tag", o.tag, "--tick", o.tick,
                                    "--domain", std::to_string(o.domain), "--samples", std::to_string(o.samples),
                                    "--warmup", std::to_string(o.warmup), "--period-us", std::to_string(o.period_us),
-                                   "--pace-us", std::to_string(o.pace_us), "--results", results};
+                                   "--pace-us", std::to_string(o.pace_us), "--results", results,
+                                   "--rt-priority", std::to_string(o.rt_priority)};
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());
   cargv.push_back(nullptr);
@@ -200,6 +217,7 @@ int run_robot(const Options& o, int argc, char** argv) {
     return 1;
   }
 
+  const std::string scheduling = ask_for_fifo(o.rt_priority);
   // The graph's DDS blocks find their domain through the environment.
   ::setenv("TRELLIS_DDS_DOMAIN", std::to_string(o.domain).c_str(), 1);
   ::setenv("TRELLIS_DDS_TAG", o.tag.c_str(), 1);
@@ -303,8 +321,8 @@ int run_robot(const Options& o, int argc, char** argv) {
   std::printf("trellis_deploy_latency_bench: Joy -> %s -> cmd_vel, loopback, ROS 2 default QoS, tick %s%s\n",
               o.graph.c_str(), o.tick.c_str(),
               o.tick == "periodic" ? (" every " + std::to_string(o.period_us) + " us").c_str() : " (on Joy arrival)");
-  std::printf("machine: %s, %s %s, Cyclone DDS %s, load average %.2f at the end; %d lost\n\n", cpu_model().c_str(),
-              u.sysname, u.release, DDS_VERSION, load_average(), lost);
+  std::printf("machine: %s, %s %s, Cyclone DDS %s, %s, load average %.2f at the end; %d lost\n\n",
+              cpu_model().c_str(), u.sysname, u.release, DDS_VERSION, scheduling.c_str(), load_average(), lost);
   std::printf("| microseconds                                 |      n |      min |   median |     mean |      p90 |      p99 |    p99.9 |      max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   if (o.tick == "event") {
@@ -341,6 +359,7 @@ int main(int argc, char** argv) {
     else if (a == "--warmup") o.warmup = std::stoi(next());
     else if (a == "--period-us") o.period_us = std::stoi(next());
     else if (a == "--pace-us") o.pace_us = std::stoi(next());
+    else if (a == "--rt-priority") o.rt_priority = std::stoi(next());
     else {
       std::fprintf(stderr, "unknown option %s (see the comment at the top of deploy_latency_bench.cpp)\n", a.c_str());
       return 2;
