@@ -8,14 +8,18 @@
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/input.h>
+#include <net/if.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "io/drivers/device.h"
 #include "io/drivers/xsens.h"
 #include "runtime/block_harness.h"
 #include "runtime/diagnostics.h"
@@ -592,6 +596,35 @@ TEST(CanSideStickBlock, MapErrorsAreParameterErrors) {
   BlockHarness missing("drivers.can_side_stick",
                        std::string("{interface: trellisnocan9, message_map: '") + kExampleMap + "'}", opts(0.01));
   EXPECT_THROW(missing.initialize(), std::runtime_error);
+}
+
+// The same read and write path on a real SocketCAN interface, when a virtual one exists (creating it needs root
+// and the vcan module: `ip link add dev vcan0 type vcan && ip link set vcan0 up`); skipped otherwise.
+TEST(CanSideStickBlock, RealSocketCanOnVcanWhenAvailable) {
+  const char* name = std::getenv("TRELLIS_TEST_VCAN") != nullptr ? std::getenv("TRELLIS_TEST_VCAN") : "vcan0";
+  if (::if_nametoindex(name) == 0) GTEST_SKIP() << "no " << name << " interface";
+  drivers::OpenError e;
+  const int stick_side = drivers::open_can(name, {}, e);
+  if (stick_side < 0) GTEST_SKIP() << e.message(name);
+  BlockHarness b("drivers.can_side_stick",
+                 std::string("{interface: ") + name + ", message_map: '" + kExampleMap + "'}",
+                 opts(0.01, {"stiffness", "enable"}));
+  b.initialize();
+  b.set_input("target", {0.25, 0.0});
+  for (int k = 0; k < 5; ++k) {
+    for (const can_frame& f : {position_frame(0x181, 6553), position_frame(0x182, 0)})
+      ASSERT_EQ(::write(stick_side, &f, sizeof f), static_cast<ssize_t>(sizeof f));
+    ::usleep(2000);
+    b.step(0.01 * k, k);
+  }
+  EXPECT_EQ(out1(b, "link"), 1.0);
+  EXPECT_NEAR(b.output("stick")[0], 0.2, 1e-4);
+  can_frame cmd;
+  int commands = 0;
+  while (::read(stick_side, &cmd, sizeof cmd) == static_cast<ssize_t>(sizeof cmd))
+    if (cmd.can_id == 0x201) ++commands;
+  EXPECT_GE(commands, 4);
+  ::close(stick_side);
 }
 
 }  // namespace
