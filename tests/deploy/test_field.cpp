@@ -238,8 +238,8 @@ TEST(FieldOnLoopback, FollowsStopsAndFailsSafe) {
   // (final_zero_acked is 0 here: the killed simulated robot's reader stays matched until its lease expires, 10 s,
   // so the writer cannot have every acknowledgement; this test's reader did receive the zero, checked above.)
   EXPECT_GT(metric(metrics, "rt_ticks"), 2500);
-  std::printf("e_xy max: deploy %.3f / %.3f m, simulation %.3f / %.3f m; stop max %.3f m/s; release after %.3f s, "
-              "stop after %.3f s; rt_jitter p99 %.0f ns, rt_overruns %.0f\n",
+  std::printf("e_xy max: deploy %.3f / %.3f m, simulation %.3f / %.3f m; stop max %.3f m/s; "
+              "release after %.3f s, stop after %.3f s; rt_jitter p99 %.0f ns, rt_overruns %.0f\n",
               deploy_before, deploy_after, sim_before, sim_after, stop_max, release_delay, stop_delay,
               metric(metrics, "rt_jitter_ns_p99"), metric(metrics, "rt_overruns"));
 }
