@@ -29,5 +29,5 @@ wires:
   - stick.stick -> joy.stick
   - stick.buttons -> joy.buttons
 log:
-  signals: [stick.stick, stick.position, stick.link, stick.stale, stick.bus_off, stick.released, stick.stop, stick.age,
+  signals: [stick.stick, stick.raw, stick.link, stick.stale, stick.bus_off, stick.released, stick.stop, stick.age,
             stick.rejected, stick.error_frames]

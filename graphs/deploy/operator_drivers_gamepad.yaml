@@ -37,4 +37,4 @@ wires:
   - stick.stick -> joy.stick
   - stick.buttons -> joy.buttons
 log:
-  signals: [stick.stick, stick.axes, stick.deadman, stick.estop, stick.released, stick.stop, stick.link, stick.rejected]
+  signals: [stick.stick, stick.raw, stick.deadman, stick.estop, stick.released, stick.stop, stick.link, stick.rejected]

@@ -63,9 +63,10 @@ class CanSideStickBlock final : public Block {
     stick_ = d.output("stick", 2,
                       "what the controller reads [u_joy, r_joy] in [-1, 1]: the measured position while the "
                       "link is up (and the deadman held, if mapped), else the target");
-    position_ = d.output("position", 2, "the last measured position [pitch, roll] (normalised)");
+    raw_ = d.output("raw", 2, "the last measured position [pitch, roll] (normalised)");
     link_out_ =
         d.output("link", 1, "1 while every receive frame is younger than the deadline and the bus is not off");
+    valid_ = d.output("valid", 1, "the same as link (the name dds.remote_stick uses)");
     stale_ = d.output("stale", 1, "1 while a receive frame is older than the deadline (or never came)");
     bus_off_ = d.output("bus_off", 1,
                         "1 from a bus-off error frame until the controller restarts or a frame gets through");
@@ -253,8 +254,9 @@ class CanSideStickBlock final : public Block {
     const can::StickReading& r = monitor_.reading();
     const bool fresh = monitor_.fresh(t, deadline_);
     out<2>(stick_) = Eigen::Vector2d(v.u_joy, v.r_joy);
-    out<2>(position_) = Eigen::Vector2d(r.pitch, r.roll);
+    out<2>(raw_) = Eigen::Vector2d(r.pitch, r.roll);
     out(link_out_)[0] = link ? 1.0 : 0.0;
+    out(valid_)[0] = link ? 1.0 : 0.0;
     out(stale_)[0] = fresh ? 0.0 : 1.0;
     out(bus_off_)[0] = monitor_.bus_off() ? 1.0 : 0.0;
     out(released_)[0] = v.released ? 1.0 : 0.0;
@@ -284,7 +286,8 @@ class CanSideStickBlock final : public Block {
   bool estop_held_ = false;
   ConditionTime stale_time_, bus_off_time_, released_time_;
   InputPort target_, stiffness_in_, enable_in_;
-  OutputPort stick_, position_, link_out_, stale_, bus_off_, released_, stop_, buttons_, age_, rejected_, errors_;
+  OutputPort stick_, raw_, link_out_, valid_, stale_, bus_off_, released_, stop_, buttons_, age_, rejected_,
+      errors_;
 };
 
 BlockType can_side_stick_type() {
@@ -292,7 +295,8 @@ BlockType can_side_stick_type() {
       "drivers.can_side_stick",
       "Force-feedback side stick on SocketCAN: position in, target and stiffness out, frames from a YAML map.",
       "Ports as hmi.stick (input target, output stick), so that it replaces the stick on the operator station by "
-      "name. A raw CAN socket on `interface` (non-blocking; kernel filters for the map's receive ids; every error "
+      "name, and as dds.remote_stick (raw, valid, stale, age, released, stop, buttons, rejected). A raw CAN "
+      "socket on `interface` (non-blocking; kernel filters for the map's receive ids; every error "
       "class enabled; fd:N uses an open socket, e.g. one end of a socket pair in tests) is read at every hit: "
       "each receive frame of the message map updates the position [pitch, roll] (rejected when shorter than its "
       "min_dlc or beyond 1 + axis_tolerance; clamped to [-1, 1] otherwise) and the optional deadman, estop and "

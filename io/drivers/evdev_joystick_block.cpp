@@ -59,9 +59,14 @@ class EvdevJoystickBlock final : public Block {
     stick_ = d.output("stick", 2,
                       "what the controller reads [u_joy, r_joy] in [-1, 1]: the operator's axes while the "
                       "deadman is held and the device is there, else the target");
-    axes_ = d.output("axes", 2, "the operator's axes [u, r], normalised, whether the deadman is held or not");
+    raw_ = d.output("raw", 2, "the operator's axes [u, r], normalised, whether the deadman is held or not");
     link_out_ =
         d.output("link", 1, "1 while the device is open; 0 after it disappeared (lost link) until it is reopened");
+    valid_ = d.output("valid", 1, "the same as link (the name dds.remote_stick uses)");
+    stale_ = d.output("stale", 1, "1 - link");
+    age_ = d.output("age", 1,
+                    "time since the last input frame (SYN_REPORT) (s), +inf before the first; an input device is "
+                    "silent while nothing moves, so this is information, not a deadline");
     deadman_ = d.output("deadman", 1, "1 while the deadman button is held (always 1 without a deadman button)");
     estop_ = d.output("estop", 1,
                       "1 while the e-stop is active (latched until released and the deadman pressed again)");
@@ -92,11 +97,14 @@ class EvdevJoystickBlock final : public Block {
     }
     calibrate_or_throw();
     state_ = evdev::JoystickState(config_);
+    last_frame_ = 0;
+    has_frame_ = false;
     resync();
     decoder_.reset();
     link_.opened(0.0);
     write_outputs(evdev::decide_stick(true, state_.deadman_down(), state_.estop_active(), state_.u(), state_.r(),
-                                      0.0, 0.0, on_loss_));
+                                      0.0, 0.0, on_loss_),
+                  0.0);
   }
 
   void output(const Tick& tick) override {
@@ -114,7 +122,12 @@ class EvdevJoystickBlock final : public Block {
     const evdev::StickVerdict v =
         evdev::decide_stick(device_.is_open(), state_.deadman_down(), state_.estop_active(), state_.u(),
                             state_.r(), target[0], target[1], on_loss_);
-    write_outputs(v);
+    if (state_.counts().frames != last_frame_) {
+      last_frame_ = state_.counts().frames;
+      last_frame_t_ = t;
+      has_frame_ = true;
+    }
+    write_outputs(v, t);
     released_time_.record(v.released, t);
     stop_time_.record(v.stop, t);
     lost_time_.record(!device_.is_open(), t);
@@ -218,11 +231,14 @@ class EvdevJoystickBlock final : public Block {
     link_.lost(t, err);
   }
 
-  void write_outputs(const evdev::StickVerdict& v) {
+  void write_outputs(const evdev::StickVerdict& v, double t) {
     out<2>(stick_) = Eigen::Vector2d(v.u_joy, v.r_joy);
-    out<2>(axes_) = Eigen::Vector2d(state_.u(), state_.r());
+    out<2>(raw_) = Eigen::Vector2d(state_.u(), state_.r());
     const bool link = device_.is_open();
     out(link_out_)[0] = link ? 1.0 : 0.0;
+    out(valid_)[0] = link ? 1.0 : 0.0;
+    out(stale_)[0] = link ? 0.0 : 1.0;
+    out(age_)[0] = has_frame_ ? t - last_frame_t_ : kInf;
     const double deadman = state_.deadman_down() && link ? 1.0 : 0.0;
     const double estop = state_.estop_active() ? 1.0 : 0.0;
     const double stop = v.stop ? 1.0 : 0.0;
@@ -249,7 +265,11 @@ class EvdevJoystickBlock final : public Block {
   std::array<std::uint8_t, 64 * evdev::kEventSize> buffer_{};
   ConditionTime released_time_, stop_time_, lost_time_;
   InputPort target_;
-  OutputPort stick_, axes_, link_out_, deadman_, estop_, released_, stop_, buttons_, rejected_;
+  std::uint64_t last_frame_ = 0;
+  double last_frame_t_ = 0.0;
+  bool has_frame_ = false;
+  OutputPort stick_, raw_, link_out_, valid_, stale_, age_, deadman_, estop_, released_, stop_, buttons_,
+      rejected_;
 };
 
 BlockType evdev_joystick_type() {
@@ -257,7 +277,9 @@ BlockType evdev_joystick_type() {
       "drivers.evdev_joystick",
       "Gamepad/joystick on a Linux input device: two axes in [-1, 1], deadman, e-stop, disconnect as lost link.",
       "Ports as hmi.stick (input target, output stick), so that it replaces the stick on the operator station by "
-      "name. Reads the device at every hit without blocking (struct input_event records; a record split across "
+      "name, and as dds.remote_stick (raw, valid, stale, age, released, stop, buttons, rejected), so that it "
+      "replaces that on the robot by name too (a gamepad plugged into the robot). Reads the device at every hit "
+      "without blocking (struct input_event records; a record split across "
       "reads waits for the rest; changes apply at each SYN_REPORT; after SYN_DROPPED the state is read again "
       "from the device). Axis values become [-1, 1] over [min, max] (range_u/range_r, or the device's EVIOCGABS "
       "range when [0, 0]), with a dead zone d (|x| <= d reads 0, the rest is rescaled to reach 1) and inversion "
@@ -269,7 +291,8 @@ BlockType evdev_joystick_type() {
       "`buttons` = [deadman, estop, stop] goes to dds.joy_writer so that the robot can stop on Joy button 2. A "
       "read error (ENODEV when the device is unplugged) or end of file is a lost link: stick = target "
       "(on_loss: release) and stop = 1 with on_loss: stop; the device is reopened every reopen_interval "
-      "from the tick, and the deadman must be held again. A device missing at start, or one without the "
+      "from the tick and its buttons are read again (released when it cannot tell; a latched e-stop stays "
+      "latched). A device missing at start, or one without the "
       "configured axes or buttons, is an error of initialize(). Codes are the kernel's "
       "(linux/input-event-codes.h; "
       "`evtest` lists a device's): ABS_X 0, ABS_Y 1, ABS_RX 3, ABS_RY 4; BTN_SOUTH 304 (A), BTN_EAST 305 (B), "

@@ -71,7 +71,8 @@ std::string gnss_params(const std::string& device, const std::string& extra = ""
 
 TEST(NmeaGnssBlock, ReadsAPseudoTerminalGatesAndGoesStale) {
   Pty pty;
-  ASSERT_TRUE(pty.ok());
+  if (!pty.ok())
+    GTEST_SKIP() << "no pseudo-terminals here (posix_openpt failed); the pipe tests cover the parsing";
   BlockHarness b("drivers.nmea_gnss", gnss_params(pty.slave, ", min_quality: rtk_fixed, deadline: 0.25"),
                  opts(0.01));
   b.check();
@@ -214,7 +215,8 @@ std::vector<std::uint8_t> xsens_euler(double yaw_deg, std::uint32_t status = 3) 
 
 TEST(ImuHeadingBlock, XsensThroughAPseudoTerminal) {
   Pty pty;
-  ASSERT_TRUE(pty.ok());
+  if (!pty.ok())
+    GTEST_SKIP() << "no pseudo-terminals here (posix_openpt failed); the pipe tests cover the parsing";
   BlockHarness b("drivers.imu_heading", "{device: '" + pty.slave + "', row_bearing: 17.5, mounting_yaw: 0.05}",
                  opts(0.005));
   b.check();
@@ -315,6 +317,8 @@ TEST(EvdevJoystickBlock, DeadmanDeadZonesEstopAndDisconnect) {
   b.set_input("target", target);
   b.step(0.0, 0);
   EXPECT_EQ(out1(b, "link"), 1.0);
+  EXPECT_EQ(out1(b, "valid"), 1.0);
+  EXPECT_TRUE(std::isinf(out1(b, "age")));
   EXPECT_EQ(out1(b, "released"), 1.0);
   EXPECT_EQ(b.output("stick")[0], 0.47) << "released: the stick reads as the target, exactly";
   EXPECT_EQ(b.output("stick")[1], 0.1);
@@ -323,8 +327,9 @@ TEST(EvdevJoystickBlock, DeadmanDeadZonesEstopAndDisconnect) {
   pad.frame({E::ev(EV_ABS, ABS_Y, -32768), E::ev(EV_ABS, ABS_X, 16384)});
   b.step(0.01, 1);
   EXPECT_EQ(b.output("stick")[0], 0.47);
-  EXPECT_NEAR(b.output("axes")[0], 1.0, 1e-12);
-  EXPECT_NEAR(b.output("axes")[1], -((16384.5 / 32767.5) - 0.05) / 0.95, 1e-12);
+  EXPECT_EQ(out1(b, "age"), 0.0);
+  EXPECT_NEAR(b.output("raw")[0], 1.0, 1e-12);
+  EXPECT_NEAR(b.output("raw")[1], -((16384.5 / 32767.5) - 0.05) / 0.95, 1e-12);
   // Deadman held: the operator's axes.
   pad.frame({E::ev(EV_KEY, BTN_TL, 1)});
   b.step(0.02, 2);
@@ -374,6 +379,8 @@ TEST(EvdevJoystickBlock, DeadmanDeadZonesEstopAndDisconnect) {
   pad.close();
   b.step(0.11, 11);
   EXPECT_EQ(out1(b, "link"), 0.0);
+  EXPECT_EQ(out1(b, "stale"), 1.0);
+  EXPECT_NEAR(out1(b, "age"), 0.01, 1e-12);
   EXPECT_EQ(out1(b, "released"), 1.0);
   EXPECT_EQ(out1(b, "stop"), 0.0) << "on_loss: release";
   EXPECT_EQ(b.output("stick")[0], 0.47);

@@ -130,7 +130,7 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
     s.replace(at, from.size(), to);
 }
 
-const char* kVariants[] = {"robot_drivers_estop.yaml", "robot_drivers_gnss_imu.yaml",
+const char* kVariants[] = {"robot_drivers_estop.yaml", "robot_drivers_gnss_imu.yaml", "robot_drivers_gamepad.yaml",
                            "operator_drivers_gamepad.yaml", "operator_drivers_can_stick.yaml"};
 
 bool dds_blocks_built() { return Registry::global().find("dds.remote_stick") != nullptr; }
@@ -170,6 +170,8 @@ TEST(DriverGraphs, DeploymentVariantsCheckOnTheFieldStandIn) {
   auto pad = compile_graph(load_graph((dir.path / "operator_drivers_gamepad.yaml").string()));
   EXPECT_EQ(pad->spec.find_block("stick")->type, "drivers.evdev_joystick");
   EXPECT_EQ(pad->spec.find_block("operator"), nullptr);
+  auto local = compile_graph(load_graph((dir.path / "robot_drivers_gamepad.yaml").string()));
+  EXPECT_EQ(local->spec.find_block("stick")->type, "drivers.evdev_joystick");
   auto can = compile_graph(load_graph((dir.path / "operator_drivers_can_stick.yaml").string()));
   EXPECT_EQ(can->spec.find_block("stick")->type, "drivers.can_side_stick");
 }
