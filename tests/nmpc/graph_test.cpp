@@ -158,5 +158,26 @@ TEST(NmpcGraphs, TheSharedControllerIsSwappedByOneIncludeLine) {
   EXPECT_GT(metric(m, "nmpc_calls_with_obstacle_rows"), 0.0);
 }
 
+// Exp 3 (graphs/exp3.yaml, built on exp1.yaml): the first 60 s, the 10 m approach and the first headland turn,
+// the part where the SQP works hardest (calls at the iteration cap while far off; docs/nmpc.md section 8).
+TEST(NmpcGraphs, Exp3RunsWithoutSolverFailuresAndWithinTheBounds) {
+  const MetricsReport m = run_file("graphs/exp3.yaml", {"clock.duration=60"});
+  EXPECT_EQ(std::get<std::string>(*m.find("status")), "completed");
+  for (const char* prefix : {"", "paper_rate_"}) {  // the NMPC at 100 Hz and at 10 Hz
+    EXPECT_EQ(metric(m, std::string(prefix) + "solver_failures"), 0.0) << prefix;
+    EXPECT_EQ(metric(m, std::string(prefix) + "nmpc_fallbacks_stop"), 0.0) << prefix;
+  }
+  EXPECT_EQ(metric(m, "nmpc_calls"), 6001.0);
+  EXPECT_EQ(metric(m, "paper_rate_nmpc_calls"), 601.0);
+  EXPECT_LE(metric(m, "max_abs_u"), 1.0 + 1e-9);
+  EXPECT_LE(metric(m, "max_abs_r"), 0.5 + 1e-9);
+  EXPECT_EQ(metric(m, "limits_exceeded_s"), 0.0);
+  EXPECT_EQ(metric(m, "nmpc_fallback_s"), 0.0);
+  EXPECT_LT(metric(m, "e_xy_max_after_40s"), 0.2);         // the turn needs 0.52 rad/s > r_max
+  EXPECT_LT(metric(m, "e_xy_max_after_40s_nmpc10"), 0.2);
+  EXPECT_EQ(metric(m, "lambda_max"), 1.0);
+  RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
+}
+
 }  // namespace
 }  // namespace trellis
