@@ -43,7 +43,7 @@ blocks:
   pose:
     type: sensors.pose_assembly
     params:
-      lever_arm: [0.2, 0.0]          # PLACEHOLDER: antenna [ahead, left] of the robot's reference point (m)
+      lever_arm: [0.0, 0.0]          # PLACEHOLDER (exp8's value): antenna [ahead, left] of the reference point (m)
       heading_offset: 0.0            # the mounting yaw is applied by imu
       gnss_deadline: 0.25
       imu_deadline: 0.05

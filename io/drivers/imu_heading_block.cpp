@@ -45,7 +45,10 @@ class ImuHeadingBlock final : public Block {
                         "robot heading in the orchard frame (rad, wrapped to (-pi, pi]) of the last "
                         "accepted sample; 0 before the first");
     valid_ =
-        d.output("valid", 1, "1 on the hit that read a new accepted sample (sensors.pose_assembly.imu_valid)");
+        d.output("valid", 1,
+                 "1 while heading is an accepted sample (held between samples; its age says how old), 0 before "
+                 "the first (sensors.pose_assembly.imu_valid)");
+    new_sample_ = d.output("new_sample", 1, "1 on the hit that read a new accepted sample, else 0");
     stamp_ = d.output("stamp", 1,
                       "time of validity of heading: graph time of the hit that read it (s); NaN before the first");
     age_ = d.output("age", 1, "t - stamp (s); +inf before the first");
@@ -145,7 +148,8 @@ class ImuHeadingBlock final : public Block {
   void write_outputs(double t, bool fresh) {
     const bool has = decoder_.has_heading();
     out(heading_)[0] = decoder_.heading();
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
+    out(valid_)[0] = has ? 1.0 : 0.0;
+    out(new_sample_)[0] = fresh ? 1.0 : 0.0;
     out(stamp_)[0] = has ? decoder_.stamp() : kNaN;
     const double age = has ? t - decoder_.stamp() : kInf;
     out(age_)[0] = age;
@@ -167,7 +171,7 @@ class ImuHeadingBlock final : public Block {
   std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t last_seq_ = 0;
   ConditionTime stale_time_, link_time_;
-  OutputPort heading_, valid_, stamp_, age_, stale_, link_out_, yaw_enu_, rejected_;
+  OutputPort heading_, valid_, new_sample_, stamp_, age_, stale_, link_out_, yaw_enu_, rejected_;
 };
 
 BlockType imu_heading_type() {
@@ -185,7 +189,8 @@ BlockType imu_heading_type() {
       "orchard frame is psi = wrap(yaw_enu - declination - theta_rows - mounting_yaw), theta_rows = 90 deg - "
       "row_bearing (the ENU angle of +X, the same row_bearing as drivers.nmea_gnss). Outputs hold between "
       "samples; "
-      "valid = 1 on the hit that read a new one; stamp is the graph time of that hit. A read error or end of file "
+      "new_sample = 1 on the hit that read a new one, valid = 1 once there is one (for the pose assembly, which "
+      "judges the held sample by its stamp); stamp is the graph time of that hit. A read error or end of file "
       "is a lost link (reopened every reopen_interval); silence for link_timeout reads link = 0. A port missing "
       "at "
       "start is an error of initialize(). Set sensors.pose_assembly's heading_offset to 0 when mounting_yaw is "

@@ -61,7 +61,9 @@ class NmeaGnssBlock final : public Block {
     stamp_ = d.output("stamp", 1,
                       "time of validity of position: graph time when its GGA was read (s); NaN before the first");
     valid_ = d.output("valid", 1,
-                      "1 on the hit that read a new accepted fix, else 0 (sensors.pose_assembly.gnss_valid)");
+                      "1 while position is an accepted fix (held between fixes; its age says how old), 0 before "
+                      "the first (sensors.pose_assembly.gnss_valid)");
+    new_fix_ = d.output("new_fix", 1, "1 on the hit that read a new accepted fix, else 0");
     quality_ = d.output("quality", 1,
                         "fix quality of the last GGA read (0 none, 1 single, 2 DGPS, 4 RTK fixed, 5 RTK float)");
     age_ = d.output("age", 1, "age of the held fix, t - stamp (s); +inf before the first");
@@ -73,7 +75,9 @@ class NmeaGnssBlock final : public Block {
         "course over ground in the orchard frame (rad, RMC/VTG, while faster than min_course_speed; held)");
     speed_ = d.output("speed", 1, "speed over ground (m/s, RMC/VTG)");
     heading_ = d.output("heading", 1, "heading of a dual-antenna receiver (HDT) in the orchard frame (rad; held)");
-    heading_valid_ = d.output("heading_valid", 1, "1 on the hit that read a new HDT heading");
+    heading_valid_ =
+        d.output("heading_valid", 1, "1 once an HDT heading is held (as valid, for the pose assembly)");
+    new_heading_ = d.output("new_heading", 1, "1 on the hit that read a new HDT heading");
     heading_stamp_ = d.output("heading_stamp", 1, "time of validity of heading (s); NaN before the first");
     satellites_ = d.output("satellites", 1, "satellites in use (last GGA)");
     hdop_ = d.output("hdop", 1, "horizontal dilution of precision (last GGA; NaN when absent)");
@@ -195,7 +199,8 @@ class NmeaGnssBlock final : public Block {
     out<2>(position_) = Eigen::Vector2d(p.x(), p.y());
     out(height_)[0] = p.z();
     out(stamp_)[0] = has ? receiver_.fix_stamp() : kNaN;
-    out(valid_)[0] = new_fix ? 1.0 : 0.0;
+    out(valid_)[0] = has ? 1.0 : 0.0;
+    out(new_fix_)[0] = new_fix ? 1.0 : 0.0;
     out(quality_)[0] = receiver_.last_quality();
     const double age = has ? t - receiver_.fix_stamp() : kInf;
     out(age_)[0] = age;
@@ -204,7 +209,8 @@ class NmeaGnssBlock final : public Block {
     out(course_)[0] = receiver_.has_course() ? receiver_.course() : kNaN;
     out(speed_)[0] = receiver_.speed();
     out(heading_)[0] = receiver_.has_heading() ? receiver_.heading() : kNaN;
-    out(heading_valid_)[0] = new_heading ? 1.0 : 0.0;
+    out(heading_valid_)[0] = receiver_.has_heading() ? 1.0 : 0.0;
+    out(new_heading_)[0] = new_heading ? 1.0 : 0.0;
     out(heading_stamp_)[0] = receiver_.has_heading() ? receiver_.heading_stamp() : kNaN;
     out(satellites_)[0] = receiver_.satellites();
     out(hdop_)[0] = receiver_.hdop();
@@ -223,8 +229,8 @@ class NmeaGnssBlock final : public Block {
   std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t last_fix_seq_ = 0, last_heading_seq_ = 0;
   ConditionTime stale_time_, link_time_;
-  OutputPort position_, stamp_, valid_, quality_, age_, stale_, link_out_, height_, course_, speed_, heading_,
-      heading_valid_, heading_stamp_, satellites_, hdop_, rejected_;
+  OutputPort position_, stamp_, valid_, new_fix_, quality_, age_, stale_, link_out_, height_, course_, speed_,
+      heading_, heading_valid_, new_heading_, heading_stamp_, satellites_, hdop_, rejected_;
 };
 
 BlockType nmea_gnss_type() {
@@ -241,8 +247,10 @@ BlockType nmea_gnss_type() {
       "The geodetic position (ellipsoidal height = GGA altitude + geoid separation) becomes ECEF, then ENU on the "
       "WGS-84 tangent plane at `datum`, then the orchard frame: X along the rows (row_bearing, degrees clockwise "
       "from true north), Y to the left, Z up. An accepted fix sets position, height, stamp (graph time of the "
-      "hit that read it) and valid = 1 for that hit; between fixes they hold and valid = 0, so the outputs wire "
-      "straight into sensors.pose_assembly (gnss_position, gnss_stamp, gnss_valid). age = t - stamp; stale when "
+      "hit that read it) and new_fix = 1 for that hit; between fixes they hold, and valid stays 1 (the position "
+      "is a fix; a consumer slower than this block, such as the 10 Hz pose assembly, would miss a one-hit flag), "
+      "so the outputs wire straight into sensors.pose_assembly (gnss_position, gnss_stamp, gnss_valid), which "
+      "takes the held fix again at each of its hits and judges it by its stamp. age = t - stamp; stale when "
       "age > deadline. RMC (status A) and VTG (mode not N) give speed and course over ground, HDT a dual-antenna "
       "heading (bearings become orchard-frame headings). A read error or end of file (an unplugged USB "
       "receiver, a hung-up pty) is a lost link: the port is closed and reopened every reopen_interval from the "

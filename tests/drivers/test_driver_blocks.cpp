@@ -80,6 +80,7 @@ TEST(NmeaGnssBlock, ReadsAPseudoTerminalGatesAndGoesStale) {
   pty.attach_probe();
   b.step(0.0, 0);
   EXPECT_EQ(out1(b, "valid"), 0.0);
+  EXPECT_EQ(out1(b, "new_fix"), 0.0);
   EXPECT_EQ(out1(b, "stale"), 1.0);
   EXPECT_TRUE(std::isnan(out1(b, "stamp")));
   EXPECT_TRUE(std::isinf(out1(b, "age")));
@@ -89,6 +90,7 @@ TEST(NmeaGnssBlock, ReadsAPseudoTerminalGatesAndGoesStale) {
            line("GNRMC,101530.00,A,4622.92600,N,01116.99800,E,1.361,17.50,130524,,,R,V") +
            line("GNVTG,17.50,T,,M,1.361,N,2.520,K,R"));
   b.step(0.01, 1);
+  EXPECT_EQ(out1(b, "new_fix"), 1.0);
   EXPECT_EQ(out1(b, "valid"), 1.0);
   EXPECT_NEAR(b.output("position")[0], 12.0, 1e-3);
   EXPECT_NEAR(b.output("position")[1], 2.7, 1e-3);
@@ -99,23 +101,24 @@ TEST(NmeaGnssBlock, ReadsAPseudoTerminalGatesAndGoesStale) {
   EXPECT_NEAR(out1(b, "course"), 0.0, 1e-12);
   EXPECT_NEAR(out1(b, "speed"), 0.7, 1e-3);
   b.step(0.02, 2);
-  EXPECT_EQ(out1(b, "valid"), 0.0) << "valid marks the hit that read the fix";
+  EXPECT_EQ(out1(b, "new_fix"), 0.0) << "new_fix marks the hit that read the fix";
+  EXPECT_EQ(out1(b, "valid"), 1.0) << "valid holds: the position is a fix, its stamp says when";
   EXPECT_DOUBLE_EQ(out1(b, "stamp"), 0.01);
   EXPECT_NEAR(out1(b, "age"), 0.01, 1e-12);
   // RTK float is below min_quality: gated, the fixed position holds and ages.
   pty.send(gga_at("101530.10", 12.5, 2.7, 5));
   b.step(0.11, 11);
-  EXPECT_EQ(out1(b, "valid"), 0.0);
+  EXPECT_EQ(out1(b, "new_fix"), 0.0);
   EXPECT_EQ(out1(b, "quality"), 5.0);
   EXPECT_NEAR(b.output("position")[0], 12.0, 1e-3);
   // A sentence split across two reads (and two hits) is assembled.
   const std::string next = gga_at("101530.20", 13.0, 2.7, 4);
   pty.send(next.substr(0, 25));
   b.step(0.21, 21);
-  EXPECT_EQ(out1(b, "valid"), 0.0);
+  EXPECT_EQ(out1(b, "new_fix"), 0.0);
   pty.send(next.substr(25));
   b.step(0.22, 22);
-  EXPECT_EQ(out1(b, "valid"), 1.0);
+  EXPECT_EQ(out1(b, "new_fix"), 1.0);
   EXPECT_NEAR(b.output("position")[0], 13.0, 1e-3);
   // Nothing more: stale once older than 0.25 s.
   b.step(0.47, 47);
@@ -160,7 +163,7 @@ TEST(NmeaGnssBlock, GarbageBadChecksumsAndLongLinesAreRejectedAndCounted) {
   EXPECT_GE(out1(b, "rejected"), 4.0);
   write_all(pipe.write_end, good);
   b.step(0.01, 1);
-  EXPECT_EQ(out1(b, "valid"), 1.0) << "the stream recovers";
+  EXPECT_EQ(out1(b, "new_fix"), 1.0) << "the stream recovers";
   EXPECT_NEAR(b.output("position")[0], 3.0, 1e-3);
   EXPECT_EQ(metric(b, "drivers.gnss.bad_checksum"), 1);
   EXPECT_EQ(metric(b, "drivers.gnss.no_checksum"), 1);
@@ -231,6 +234,7 @@ TEST(ImuHeadingBlock, XsensThroughAPseudoTerminal) {
   two.insert(two.end(), second.begin(), second.end());
   pty.send(two);
   b.step(0.005, 1);
+  EXPECT_EQ(out1(b, "new_sample"), 1.0);
   EXPECT_EQ(out1(b, "valid"), 1.0);
   EXPECT_NEAR(out1(b, "heading"), 10 * kDeg - 0.05, 1e-6);
   EXPECT_NEAR(out1(b, "yaw_enu"), 82.5 * kDeg, 1e-6);
@@ -241,11 +245,12 @@ TEST(ImuHeadingBlock, XsensThroughAPseudoTerminal) {
   pty.send(bad);
   pty.send(xsens_euler(40.0, 1));
   b.step(0.010, 2);
-  EXPECT_EQ(out1(b, "valid"), 0.0);
+  EXPECT_EQ(out1(b, "new_sample"), 0.0);
+  EXPECT_EQ(out1(b, "valid"), 1.0) << "the earlier sample is held";
   EXPECT_EQ(out1(b, "rejected"), 1.0);
   pty.send(xsens_euler(72.5));
   b.step(0.015, 3);
-  EXPECT_EQ(out1(b, "valid"), 1.0);
+  EXPECT_EQ(out1(b, "new_sample"), 1.0);
   EXPECT_NEAR(out1(b, "heading"), -0.05, 1e-6);
   b.step(0.065, 13);
   EXPECT_EQ(out1(b, "stale"), 0.0);
@@ -265,11 +270,11 @@ TEST(ImuHeadingBlock, NmeaHdtThroughAPipe) {
   b.initialize();
   write_all(pipe.write_end, line("HCHDT,45.0,T") + "$HCHDT,4");
   b.step(0.0, 0);
-  EXPECT_EQ(out1(b, "valid"), 1.0);
+  EXPECT_EQ(out1(b, "new_sample"), 1.0);
   EXPECT_NEAR(out1(b, "heading"), kPi / 4, 1e-12);              // rows east, bearing 45 = 45 deg left of them
   write_all(pipe.write_end, std::string("6.0,T*") + "00\r\n");  // the rest of a sentence, with a wrong checksum
   b.step(0.005, 1);
-  EXPECT_EQ(out1(b, "valid"), 0.0);
+  EXPECT_EQ(out1(b, "new_sample"), 0.0);
   EXPECT_EQ(out1(b, "rejected"), 1.0);
 }
 

@@ -1,6 +1,7 @@
-// The drivers in graphs: GNSS (10 Hz NMEA) and IMU (200 Hz Xsens) streams through pipes into drivers.nmea_gnss and
-// drivers.imu_heading, combined by sensors.pose_assembly (the paper's pose node, reused unchanged): the pose is
-// the truth to a millimetre and goes stale exactly while the GNSS is silent. Then the deployment variants in
+// The drivers in graphs: GNSS (10 Hz NMEA, at a phase of its own) and IMU (200 Hz Xsens) streams through pipes
+// into drivers.nmea_gnss and drivers.imu_heading, combined by sensors.pose_assembly (the paper's pose node, reused
+// unchanged) at 10 Hz: the pose is the truth at the fix to a millimetre and goes stale exactly while the GNSS is
+// silent. Then the deployment variants in
 // graphs/deploy/*_drivers*.yaml are loaded and checked (as `trellis check` does) on the deployment tests' stand-in
 // for graphs/exp8.yaml, and on exp8 itself once it exists; they need the DDS blocks.
 
@@ -82,39 +83,48 @@ wires:
   auto g = compile_graph(load_graph_text(yaml, "inline.yaml", "."));
   Simulator sim(*g);
   sim.initialize();
-  // The robot drives along the second aisle at 0.7 m/s, heading 0.02 rad; the GNSS is silent in [1.0, 1.6).
+  // The robot drives along the second aisle at 0.7 m/s, heading 0.02 rad. The receiver's 10 Hz epochs arrive 35 ms
+  // after the pose assembly's hits (7 base ticks: a phase the graph does not choose), and it is silent in
+  // [1.0, 1.6).
   auto truth = [](double t) { return Eigen::Vector3d(5.0 + 0.7 * t, 2.7, 0.02); };
+  auto fix_at = [](std::int64_t k, double t) { return k % 20 == 7 && !(t >= 1.0 - 1e-9 && t < 1.6 - 1e-9); };
   int stale_hits = 0, checked = 0;
-  double worst = 0.0;
+  double worst = 0.0, last_fix = -1.0;
   for (std::int64_t k = 0; k <= g->final_tick; ++k) {
     const double t = g->time_of(k);
     const Eigen::Vector3d p = truth(t);
-    const bool fix_now = k % 20 == 0 && !(t >= 1.0 - 1e-9 && t < 1.6 - 1e-9);
-    if (fix_now) {
+    if (fix_at(k, t)) {
       const double ax = p.x() + 0.2 * std::cos(p.z()), ay = p.y() + 0.2 * std::sin(p.z());
       const double s = std::hypot(ax, ay), az = kBearing - std::atan2(ay, ax) / kDeg;
       const auto geo = drivers::geodesy::vincenty::vincenty_direct({kLat0, kLon0}, az, s);
       write_all(gnss_pipe.write_end, line(gga_body("101530.00", geo.lat_deg, geo.lon_deg, 4, kH0)));
+      last_fix = t;
     }
     write_all(imu_pipe.write_end, xsens_yaw(90.0 - kBearing + p.z() / kDeg));
     ASSERT_TRUE(sim.step() || k == g->final_tick);
     if (k % 20 == 0) {  // the pose assembly's 10 Hz hits
       const bool stale = signal(*g, "pose.stale")[0] != 0.0;
-      // The last fix before the outage is at 0.9 s; 0.25 s of age are allowed.
-      const bool expect_stale = t > 0.9 + 0.25 + 1e-9 && t < 1.6 - 1e-9;
+      // A fix is fresh for 0.25 s: stale at 1.2 .. 1.6 (the last fix before the outage read at 0.94 s, the next at
+      // 1.64 s), and before the first fix (t = 0).
+      // The driver polls at 100 Hz, so a sentence written at an odd base tick is read (and stamped) 5 ms later.
+      const double stamp = last_fix + 0.005;
+      const bool expect_stale = last_fix < 0.0 || t - stamp > 0.25 + 1e-9;
       EXPECT_EQ(stale, expect_stale) << "t = " << t;
       stale_hits += stale;
-      if (fix_now) {  // between fixes the pose holds the last one (no filtering, as the paper's node)
+      if (last_fix >= 0.0) {
+        // No filtering, as the paper's node: the pose is the held fix's, so it is the truth at that fix's stamp.
+        EXPECT_NEAR(signal(*g, "gnss.stamp")[0], stamp, 1e-12);
+        const Eigen::Vector3d then = truth(last_fix);
         const auto pose = signal(*g, "pose.pose");
-        worst = std::max(worst, std::hypot(pose[0] - p.x(), pose[1] - p.y()));
+        worst = std::max(worst, std::hypot(pose[0] - then.x(), pose[1] - then.y()));
         EXPECT_NEAR(pose[2], 0.02, 1e-6);
         ++checked;
       }
     }
   }
-  EXPECT_EQ(stale_hits, 4);  // t = 1.2, 1.3, 1.4, 1.5
-  EXPECT_GT(checked, 20);
-  EXPECT_LT(worst, 1e-3) << "m: the assembled reference point against the truth";
+  EXPECT_EQ(stale_hits, 6);  // t = 0 and t = 1.2, 1.3, 1.4, 1.5, 1.6
+  EXPECT_GT(checked, 25);
+  EXPECT_LT(worst, 1e-3) << "m: the assembled reference point against the truth at the fix";
   sim.terminate();
 }
 
