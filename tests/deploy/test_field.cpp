@@ -1,7 +1,8 @@
 // The field setup on one machine: the robot (controller), the operator station and the simulated robot as three
 // `trellis deploy` processes started by `trellis launch`, on loopback only (domain 140, a discovery tag of this
 // test). The shipped deployment files (graphs/deploy/*.yaml) are used as they are, with their base graph
-// replaced by tests/deploy/graphs/field_base.yaml, a stand-in for graphs/exp8.yaml with the same block names.
+// replaced by tests/deploy/graphs/field_base.yaml, a stand-in for graphs/exp8.yaml with the same block names
+// whose operator stops at 6 s instead of exp8's 100 s (docs/deploy.md compares exp8 itself deployed and simulated).
 //
 // Timeline (wall clock from the launch, about 33 s in all):
 //   0-23 s   the orchard mission: tracking, the operator's scripted stop (operator time 6-10 s), recovery;

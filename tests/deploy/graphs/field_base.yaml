@@ -1,9 +1,10 @@
-# A stand-in for graphs/exp8.yaml with the same block names and ports (robot, gnss, imu, pose, disturbance,
-# stick, operator, obstacles, controller): the orchard mission on the LIDO serpentine, an operator stop from
-# 6 s to 10 s, RTK GNSS and IMU models, and two cones in the fourth aisle (far from the first 20 s of the mission:
-# with the shared controller's CBF defaults, lido.yaml's Obs1 across the first tree line captures the robot near
-# x = 8 m, which would make this test about the CBF instead of the deployment). The deployment tests bind it exactly as
-# graphs/deploy/*.yaml bind graphs/exp8.yaml, so the binding is tested independently of the experiment graph.
+# A stand-in for graphs/exp8.yaml with the same block names and ports (robot, disturbance, gnss, imu, pose, stick,
+# operator, obstacles, controller, tracking, rows, clearance, limits), for the deployment tests: the orchard
+# mission on the LIDO serpentine with an operator stop from 6 s to 10 s (exp8's stop comes at 100 s, too late for
+# a test of about 30 s), RTK GNSS and IMU models, a small disturbance, and two cones in the fourth aisle (far from
+# the first 20 s of the mission). The tests bind it exactly as graphs/deploy/*.yaml bind graphs/exp8.yaml (only
+# the `base:` line differs), so the deployment files are tested on a mission that stays fixed while the
+# experiment graph is tuned; deploy_graphs_test checks them against exp8.yaml itself.
 name: field_base
 description: Orchard mission with operator stop (stand-in for the field experiment 8 graph).
 clock: {base_period: 0.005, duration: 60}
