@@ -13,7 +13,7 @@
 #   trellis run graphs/exp1.yaml -o out/exp1
 name: exp1
 description: Exp 1 - Lyapunov tracking from a 10 m offset, unscaled law (6) against lambda-scaled law (18), c = 0.7.
-clock: {base_period: 0.01, duration: 200}
+clock: {base_period: 0.01, duration: 180}
 solver: {type: cvode, method: adams}
 seed: 1
 blocks:
@@ -57,7 +57,7 @@ wires:
 log:
   period: 0.05
   signals: [robot_unscaled.pose, robot_scaled.pose, tracker_scaled.pose_d, tracker_unscaled.u_lambda,
-            tracker_scaled.u_lambda, tracker_scaled.lambda, tracker_scaled.V, tracker_scaled.lambda_active,
+            tracker_scaled.u_lambda, tracker_scaled.lambda, tracker_scaled.V, tracker_scaled.lambda_active, tracker_scaled.rates,
             tracker_unscaled.V, tracking_unscaled.e_xy, tracking_scaled.e_xy, tracker_scaled.finished]
 metrics:
   # the scaled run (law (18), c = 0.7): bounds |u| <= 0.7 + 0.6 sqrt(1.4) = 1.41 m/s, |r| <= |r_d| + 2.18 rad/s (D4)
@@ -105,13 +105,11 @@ plots:
           - {y: "tracker_scaled.u_lambda[0]", label: u_λ (scaled)}
       - title: d) Yaw rate
         ylabel: "[rad/s]"
-        xlabel: t [s]
         series:
           - {y: "tracker_unscaled.u_lambda[1]", label: r (unscaled)}
           - {y: "tracker_scaled.u_lambda[1]", label: r_λ (scaled)}
       - title: Position error (47)
         ylabel: e_xy [m]
-        xlabel: t [s]
         series:
           - {y: "tracking_unscaled.e_xy[0]", label: unscaled}
           - {y: "tracking_scaled.e_xy[0]", label: scaled}

@@ -58,7 +58,7 @@ log:
   signals: [robot.pose, stick.stick, operator.hand, controller.mapped, controller.u, controller.u_a,
             controller.u_lambda, controller.V_h, controller.weights, controller.lambda, controller.V,
             controller.lambda_active, controller.epsilon, controller.time_scale_active, controller.pose_d,
-            tracking.e_xy, rows.clearance, rows.crossings]
+            controller.finished, tracking.e_xy, rows.clearance, rows.crossings]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
@@ -78,6 +78,7 @@ metrics:
   e_xy_at_release1: {signal: "tracking.e_xy[0]", reduce: max, from: 39.9, until: 40.1}
   e_xy_at_release3: {signal: "tracking.e_xy[0]", reduce: max, from: 159.9, until: 160.1}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
+  finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
 plots:
   - file: exp1a.png
     title: "Experiment 1A: shared control without time scaling, operator stops 25-40 s, 70-80 s, 140-160 s"

@@ -58,7 +58,7 @@ log:
   signals: [robot.pose, stick.stick, operator.hand, controller.mapped, controller.u, controller.u_a,
             controller.u_lambda, controller.V_h, controller.weights, controller.lambda, controller.V,
             controller.lambda_active, controller.epsilon, controller.time_scale_active, controller.pose_d,
-            tracking.e_xy, rows.clearance, rows.crossings]
+            controller.finished, tracking.e_xy, rows.clearance, rows.crossings]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
@@ -78,6 +78,7 @@ metrics:
   e_xy_max_stop1: {signal: "tracking.e_xy[0]", reduce: max, from: 25, until: 50}
   e_xy_max_stop3: {signal: "tracking.e_xy[0]", reduce: max, from: 170, until: 215}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
+  finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
 plots:
   - file: exp1b.png
     title: "Experiment 1B: shared control with time scaling, operator stops 25-50 s, 85-100 s, 170-215 s"

@@ -33,7 +33,19 @@ blocks:
   operator:
     type: hmi.scripted_operator
     params:
+      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
+      # Obs2 sequence was found by a search over the segment times and positions for this seed (docs/paper.md,
+      # "Experiments", E2 and E8).
       timeline:
+        # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the last
+        # tree of the middle line (0, 4.05): slow down (pitch 0.187, about 0.3 m/s), pivot right, drive, creep
+        # west with a right roll, then a right turn around the tree end into the third aisle.
+        - {t_start: 76.0, t_end: 85.67, pitch: 0.187, roll: 0.0, grip: 1}
+        - {t_start: 85.67, t_end: 87.51, pitch: 0.0, roll: -0.4, grip: 1}
+        - {t_start: 87.51, t_end: 90.95, pitch: 0.187, roll: 0.099, grip: 1}
+        - {t_start: 90.95, t_end: 91.05, pitch: 0.0, roll: 0.4, grip: 1}
+        - {t_start: 91.05, t_end: 94.63, pitch: 0.187, roll: -0.189, grip: 1}
+        - {t_start: 94.63, t_end: 99.5, pitch: 0.187, roll: -0.087, grip: 1}
         - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: sources.obstacles
