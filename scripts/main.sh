@@ -6,7 +6,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${TRELLIS_BUILD_DIR:-$root/build}
 "$root/scripts/build.sh"
-graph=${1:-$root/graphs/examples/unicycle_circle.yaml}
+graph=${1:-$root/graphs/exp2a.yaml}
 shift || true
 cd "$root"
 "$build/runtime/cli/trellis" run "$graph" "$@"
