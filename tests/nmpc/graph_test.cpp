@@ -179,5 +179,25 @@ TEST(NmpcGraphs, Exp3RunsWithoutSolverFailuresAndWithinTheBounds) {
   RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
 }
 
+// Exp 4 (graphs/exp4.yaml, exp2.yaml with the NMPC shared controller): up to 180 s, past the last obstacle (the
+// reference ends at about 171 s). The operator has the authority while steering around the obstacles, so the
+// clearance the monitor sees is the operator's as much as the NMPC's; what the NMPC guarantees is that every plan
+// it applies keeps the predicted clearance (within the fallback tolerance) and its inputs within the bounds.
+TEST(NmpcGraphs, Exp4RunsWithoutSolverFailuresPastEveryObstacle) {
+  const MetricsReport m = run_file("graphs/exp4.yaml", {"clock.duration=180"});
+  EXPECT_EQ(std::get<std::string>(*m.find("status")), "completed");
+  EXPECT_EQ(metric(m, "solver_failures"), 0.0);
+  EXPECT_EQ(metric(m, "nmpc_fallback_s"), 0.0);
+  EXPECT_GT(metric(m, "nmpc_calls_with_obstacle_rows"), 0.0);  // the constraints (46) acted
+  EXPECT_LE(metric(m, "nmpc_predicted_clearance_deficit_max_m"), 0.02);
+  EXPECT_LE(metric(m, "max_abs_u_nmpc"), 1.0 + 1e-9);
+  EXPECT_LE(metric(m, "max_abs_r_nmpc"), 0.5 + 1e-9);
+  EXPECT_GT(metric(m, "finished_s"), 0.0);  // reached the end of the reference: no deadlock
+  EXPECT_EQ(metric(m, "lambda_active_s"), 0.0);
+  EXPECT_EQ(metric(m, "cbf_active_s"), 0.0);
+  RecordProperty("min_obstacle_clearance_m", std::to_string(metric(m, "min_obstacle_clearance")));
+  RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
+}
+
 }  // namespace
 }  // namespace trellis
