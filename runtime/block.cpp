@@ -49,6 +49,8 @@ void BlockBinding::bind_states(Block& b, double* xc, double* dxc, int nxc, doubl
   b.io_.nxd = nxd;
 }
 
+void BlockBinding::bind_name(Block& b, std::string name) { b.io_.name = std::move(name); }
+
 void BlockBinding::bind_timing(Block& b, double period, std::uint64_t seed) {
   b.io_.period = period;
   b.io_.seed = seed;

@@ -124,6 +124,9 @@ class Block {
   virtual void report(MetricsReport&) const {}
   virtual void terminate() {}
 
+  // The block's name in the graph ("controller/cbf"), e.g. to name its metrics in report().
+  const std::string& name() const { return io_.name; }
+
  protected:
   Block() = default;
 
@@ -171,6 +174,7 @@ class Block {
     int nxd = 0;
     double period = 0.0;
     std::uint64_t seed = 0;
+    std::string name;
   };
   Io io_;
 };
@@ -182,6 +186,7 @@ class BlockBinding {
   static void bind_output(Block& b, int index, double* data, int width);
   static void bind_states(Block& b, double* xc, double* dxc, int nxc, double* xd, int nxd);
   static void bind_timing(Block& b, double period, std::uint64_t seed);
+  static void bind_name(Block& b, std::string name);
   static void size_ports(Block& b, int inputs, int outputs);
 };
 

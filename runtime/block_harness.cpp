@@ -83,6 +83,7 @@ BlockHarness::BlockHarness(const std::string& type, const std::string& params_ya
   BlockBinding::bind_states(*block_, xc_.data(), dxc_.data(), static_cast<int>(xc_.size()), xd_.data(),
                             static_cast<int>(xd_.size()));
   BlockBinding::bind_timing(*block_, options.period, options.seed);
+  BlockBinding::bind_name(*block_, type);
 }
 
 BlockHarness::~BlockHarness() = default;

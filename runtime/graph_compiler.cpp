@@ -710,6 +710,7 @@ void Compiler::bind() {
                               g_->xd.data() + b.xd_offset, b.nxd);
     const double period = b.sample_time.kind == SampleTime::Kind::Periodic ? b.sample_time.period.to_double() : 0.0;
     BlockBinding::bind_timing(block, period, splitmix64(g_->seed ^ fnv1a(b.name)));
+    BlockBinding::bind_name(block, b.name);
   }
 }
 

@@ -28,6 +28,8 @@ class RunOutputs {
     sim.add_observer(&signal_metrics_);
   }
 
+  CsvSignalLog& log() { return log_; }
+
   // metrics.json: the run's own figures, the graph's reductions, and what blocks report.
   void finish(RunResult& result, const Simulator& sim, std::vector<std::int64_t>& tick_ns, const std::string& failure,
               const RealtimeStats* realtime) {
@@ -116,6 +118,9 @@ RunResult run_realtime(CompiledGraph& graph, const std::string& output_dir, cons
   using Clock = std::chrono::steady_clock;
   Simulator sim(graph);
   RunOutputs outputs(graph, output_dir, sim);
+  // About once a second on the wall clock, so that a killed process keeps its log up to the last second.
+  const double row_period = graph.base_period.to_double() * static_cast<double>(graph.log_every_ticks);
+  outputs.log().flush_every(std::max<std::int64_t>(1, static_cast<std::int64_t>(1.0 / row_period)));
   RealtimeStats stats;
   std::string failure;
   const auto start = Clock::now();

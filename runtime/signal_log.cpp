@@ -45,6 +45,7 @@ void CsvSignalLog::on_step(std::int64_t k, double t) {
   }
   buffer_[used_++] = '\n';
   ++rows_;
+  if (flush_every_rows_ > 0 && rows_ % flush_every_rows_ == 0) flush();
 }
 
 void CsvSignalLog::flush() {

@@ -21,6 +21,9 @@ class CsvSignalLog final : public StepObserver {
 
   void on_step(std::int64_t k, double t) override;
   void flush();  // writes what is buffered; also done by the destructor
+  // Also flush every `rows` rows (0: only when the buffer fills), so that a process killed without warning loses
+  // at most that much of its log. Deployment sets it to about a second.
+  void flush_every(std::int64_t rows) { flush_every_rows_ = rows; }
   std::int64_t rows() const { return rows_; }
 
  private:
@@ -32,6 +35,7 @@ class CsvSignalLog final : public StepObserver {
   std::vector<char> buffer_;
   std::size_t used_ = 0;
   std::int64_t rows_ = 0;
+  std::int64_t flush_every_rows_ = 0;
 };
 
 // Reads a signals.csv back: column names and rows (for plots and tests).

@@ -25,9 +25,6 @@ void usage(std::FILE* to) {
       "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
       "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
       "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
-      "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
-      "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
-      "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
       "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
       "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
       "      stop them in reverse order and report how each ended (docs/deploy.md)\n"
@@ -107,7 +104,6 @@ int main(int argc, char** argv) {
   if (command == "blocks") return blocks_command(options);
   if (command == "draw") return draw_command(options);
   if (command == "launch") return launch_command(options);
-  if (command == "deploy") return deploy_command(options);
   if (command == "deploy") return deploy_command(options);
   std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
   usage(stderr);

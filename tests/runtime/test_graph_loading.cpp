@@ -184,3 +184,14 @@ TEST(BaseGraphs, ForeverIsForDeploymentOnly) {
 
 }  // namespace
 }  // namespace trellis
+
+namespace trellis {
+namespace {
+
+TEST(Blocks, KnowTheirFlattenedNames) {
+  auto g = compile_graph(load_graph("tests/runtime/graphs/with_subsystem.yaml"));
+  EXPECT_EQ(g->blocks[g->find_block("second/twice")].block->name(), "second/twice");
+}
+
+}  // namespace
+}  // namespace trellis
