@@ -57,7 +57,8 @@ wires:
 log:
   period: 0.05
   signals: [robot_unscaled.pose, robot_scaled.pose, tracker_scaled.pose_d, tracker_unscaled.u_lambda,
-            tracker_scaled.u_lambda, tracker_scaled.lambda, tracker_scaled.V, tracker_scaled.lambda_active, tracker_scaled.rates,
+            tracker_scaled.u_lambda, tracker_scaled.lambda, tracker_scaled.V, tracker_scaled.lambda_active,
+            tracker_scaled.rates,
             tracker_unscaled.V, tracking_unscaled.e_xy, tracking_scaled.e_xy, tracker_scaled.finished]
 metrics:
   # the scaled run (law (18), c = 0.7): bounds |u| <= 0.7 + 0.6 sqrt(1.4) = 1.41 m/s, |r| <= |r_d| + 2.18 rad/s (D4)

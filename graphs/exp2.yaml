@@ -22,7 +22,7 @@ blocks:
       # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0): roll
       # away, roll back, hold a slight roll while passing, then release. Each obstacle on the side with more room
       # (the paper does not say which side the operator took). Found by a search over the segment times and
-      # positions (docs/paper.md, "Experiments", E2).
+      # positions (docs/paper.md, "Experiments", X3).
       timeline:
         # moving obstacle (aisle centre, 0.35 m/s ahead): overtaken on its right (y < 0)
         - {t_start: 10.95, t_end: 13.12, pitch: 0.402, roll: -0.229, grip: 1}

@@ -22,7 +22,7 @@ blocks:
     type: hmi.scripted_operator
     params:
       # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0). The
-      # sequences were found by a search over the segment times and positions (docs/paper.md, "Experiments", E2).
+      # sequences were found by a search over the segment times and positions (docs/paper.md, "Experiments", X3).
       timeline:
         # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the
         # last tree of the middle line (0, 4.05): slow down (pitch 0.12, about 0.2 m/s), pivot right, pivot left
@@ -60,7 +60,7 @@ blocks:
       tracker/reference.file: orchards/lido_serpentine.csv
       tracker/lambda.c: 0.7
       tracker/lyap.guarantee_c: 0.7
-      # CBF tuned for the 2.7 m aisles (docs/paper.md, "Experiments", E2): K = 1 1/s, C = 0.2 instead of Table III's
+      # CBF tuned for the 2.7 m aisles (docs/paper.md, "Experiments", X2): K = 1 1/s, C = 0.2 instead of Table III's
       # 0.08 and 0.01, k_cbf r_max = 2 rad/s (a full stick), B_dot = 0.8 J while active.
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
@@ -107,7 +107,7 @@ metrics:
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
 plots:
   - file: exp2a.png
-    title: "Experiment 2A: shared control with CBF, two moving obstacles; Obs2 and Obs3 avoided to the right by the operator"
+    title: "Experiment 2A: shared control with CBF, two moving obstacles; Obs2 and Obs3 to the right by hand"
     panels:
       - title: a) Reference and actual trajectories with obstacles
         xy: true

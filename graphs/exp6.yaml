@@ -6,8 +6,9 @@
 # filtering) feeding the controller. The monitors watch the true pose.
 # Disturbance: the paper's bound C_d = 0.1 (Sec. VI-B4), half in each channel (|d_x| <= 0.22 m/s,
 # |d_psi| <= 0.22 rad/s), 4 sines per channel between 0.02 and 0.5 Hz, seeded. Strong in open loop, but in closed
-# loop it gives the field's straight-line errors (0.08 m RMS, 0.15 m peak against the paper's 0.1-0.2 m); smaller
-# bounds are compared in docs/paper.md, "Experiments".
+# loop it gives the field's straight-line errors: 0.08 m RMS, 0.19 m peak on the straights with this seed,
+# 0.08-0.19 m RMS and 0.14-0.30 m peaks over seeds 1-10 (the paper: 0.1-0.2 m). Smaller bounds: docs/paper.md,
+# "Experiments".
 #   trellis run graphs/exp6.yaml -o out/exp6
 name: exp6
 description: Exp 6 (field, re-enacted) - lambda-scaled tracking (18), Table III gains, GNSS/IMU models, disturbance.
@@ -82,7 +83,10 @@ metrics:
   e_xy_rms_straight2: {signal: "tracking.e_xy[0]", reduce: rms, from: 48, until: 76}
   e_xy_rms_straight3: {signal: "tracking.e_xy[0]", reduce: rms, from: 88, until: 118}
   e_xy_rms_straight4: {signal: "tracking.e_xy[0]", reduce: rms, from: 131, until: 162}
-  e_xy_max_straights: {signal: "tracking.e_xy[0]", reduce: max, from: 88, until: 118}
+  e_xy_max_straight1: {signal: "tracking.e_xy[0]", reduce: max, from: 5, until: 36}
+  e_xy_max_straight2: {signal: "tracking.e_xy[0]", reduce: max, from: 48, until: 76}
+  e_xy_max_straight3: {signal: "tracking.e_xy[0]", reduce: max, from: 88, until: 118}
+  e_xy_max_straight4: {signal: "tracking.e_xy[0]", reduce: max, from: 131, until: 162}
   # the controller's own error, measured pose against reference, as the field logs saw it
   e_xy_measured_rms: {signal: "controller.e_xy[0]", reduce: rms}
   min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}   # +inf: no obstacles

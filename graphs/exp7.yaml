@@ -8,7 +8,7 @@
 # to the RIGHT here. Sec. VI-B2 does not say which side the field CBF took; on this geometry the left side (the
 # default, Exp 2A/8) cannot pass: Obs2 lies inside the right-hand near turn, Obs3 0.4 m to the robot's left beside
 # the tree line y = 6.75. With turn_side: left (--set controller/cbf.turn_side=left) the robot enters Obs2's safe
-# circle (-0.40 m) and crosses the tree line beside Obs3 twice (docs/paper.md, "Experiments", E7). The printed
+# circle (-0.40 m) and crosses the tree line beside Obs3 twice (docs/paper.md, "Experiments", Exp 7). The printed
 # yaw term of (32) read with Fig. 2's Z up turns right (D6).
 #   trellis run graphs/exp7.yaml -o out/exp7
 name: exp7

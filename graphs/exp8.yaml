@@ -5,13 +5,13 @@
 # avoids the moving obstacle, Obs1 and Obs3 on its own; the scripted operator forces the avoidance of Obs2 to the
 # right (between its safe circle and the last tree of the middle line), and then holds the stick at rest from
 # t = 100 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
-# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", E2).
+# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
 # tracking, rows, clearance, limits.
 #   trellis run graphs/exp8.yaml -o out/exp8
 name: exp8
-description: Exp 8 (field, re-enacted) - shared control with CBF, operator stop at 100 s, manual right-side avoidance of Obs2.
+description: Exp 8 (field, re-enacted) - shared control with CBF, Obs2 avoided to the right by hand, stop at 100 s.
 clock: {base_period: 0.005, duration: 240}
 solver: {type: cvode, method: adams}
 seed: 8
@@ -35,7 +35,7 @@ blocks:
     params:
       # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
       # Obs2 sequence was found by a search over the segment times and positions for this seed (docs/paper.md,
-      # "Experiments", E2 and E8).
+      # "Experiments", X3 and Exp 8).
       timeline:
         # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the last
         # tree of the middle line (0, 4.05): slow down (pitch 0.187, about 0.3 m/s), pivot right, drive, creep
@@ -124,7 +124,7 @@ metrics:
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
 plots:
   - file: exp8.png
-    title: "Experiment 8 (field, simulated): shared control with CBF; Obs2 avoided to the right by the operator, stop at 100 s"
+    title: "Experiment 8 (field, simulated): shared control with CBF; Obs2 to the right by hand, stop at 100 s"
     panels:
       - title: a) Reference and actual trajectories, with obstacle locations
         xy: true
@@ -192,7 +192,7 @@ plots:
   - file: exp8_cbf.png
     title: "Experiment 8: clearances and the CBF"
     panels:
-      - title: Distance to the closest obstacle less its safe radius, dis2obs (48), footprint clearance to the tree lines
+      - title: Distance to the closest obstacle less its safe radius, dis2obs (48), footprint clearance to the rows
         ylabel: "[m], [m²]"
         series:
           - {y: "clearance.clearance[0]", label: "clearance [m]"}

@@ -322,7 +322,7 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
   EXPECT_EQ(closest_pass(L, 3, 5, 35).side, -1) << "moving obstacle 1";
   EXPECT_EQ(closest_pass(L, 0, 35, 50).side, -1) << "Obs1";
   // Moving obstacle 2 comes head-on at 1 m/s: the CBF backs the robot off and its turn reverses (D6), so the
-  // robot ends up on the obstacle's other side (docs/paper.md, "Experiments", E2A). Only the clearance is claimed.
+  // robot ends up on the obstacle's other side (docs/paper.md, "Experiments", Exp 2A). Only the clearance is claimed.
   // Manual: Obs2 and Obs3 on their right, against the CBF's left turn.
   for (const Case& c : {Case{"Obs2", 1, 75, 105}, Case{"Obs3", 2, 160, 180}}) {
     const Pass p = closest_pass(L, c.slot, c.from, c.until);
@@ -378,7 +378,8 @@ void expect_field_tracking(const char* name) {
     EXPECT_GT(e.metric(m), 0.02) << name << " " << m;
     EXPECT_LT(e.metric(m), 0.2) << name << " " << m;
   }
-  EXPECT_LT(e.metric("e_xy_max_straights"), 0.3) << name;
+  for (const char* m : {"e_xy_max_straight1", "e_xy_max_straight2", "e_xy_max_straight3", "e_xy_max_straight4"})
+    EXPECT_LT(e.metric(m), 0.3) << name << " " << m;
   EXPECT_LT(e.metric("e_xy_max"), 0.4) << name;
   EXPECT_LT(e.metric("V_max"), 0.8) << name;  // "V_1 never exceeded this threshold of c = 0.8"
   EXPECT_EQ(e.metric("lambda_active_s"), 0.0) << name;
