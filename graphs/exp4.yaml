@@ -19,6 +19,8 @@ blocks:
     params:
       tracker/reference.file: orchards/lido_serpentine.csv
       tracker/nmpc.enforce_time_budget: false
+      # exp2.yaml's CBF parameters, for the logged B, I, J; disabled as there.
+      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left, enabled: false}
 log:
   signals: [controller.u_nmpc, controller.nmpc_status, controller.nmpc_fallback, controller.nmpc_iterations,
             controller.nmpc_constraints]

@@ -16,6 +16,7 @@
 
 #include "blocks/control/nmpc/solver.h"
 #include "runtime/compiled_graph.h"
+#include "runtime/metrics.h"
 #include "runtime/simulator.h"
 #include "tests/nmpc/sim.h"
 
@@ -212,10 +213,11 @@ TEST(NmpcAllocations, FallbackPathsAllocateNothing) {
   EXPECT_EQ(news, 0);
 }
 
-// The runtime block in a graph: the example shared controller with the NMPC shared controller swapped in (a cone
-// dead ahead: obstacle rows in the QPs; the operator's stop), 3000 ticks of the simulator, the block's output()
-// hook at every one of them. The compiler, initialize() and tick 0 are outside the window (they size the
-// solver's workspace and the timing buffers).
+// The runtime block in a graph: the example shared controller with the NMPC shared controller swapped in (the
+// operator's stop from 8 s to 16 s, then the cone dead ahead: obstacle rows in the QPs from about 32 s, where the
+// robot stops at the safe circle), 5000 ticks of the simulator, the block's output() hook at every one of them.
+// The compiler, initialize() and tick 0 are outside the window (they size the solver's workspace and the timing
+// buffers).
 TEST(NmpcAllocations, TheNmpcBlockInAGraphAllocatesNothingPerTick) {
   std::ifstream in("graphs/examples/shared_control_line.yaml");
   std::stringstream text;
@@ -235,14 +237,19 @@ TEST(NmpcAllocations, TheNmpcBlockInAGraphAllocatesNothingPerTick) {
     long mallocs = -1, news = -1;
     {
       Window w;
-      for (; ticks < 3000 && sim.step(); ++ticks) {
+      for (; ticks < 5000 && sim.step(); ++ticks) {
       }
       mallocs = g_mallocs;
       news = g_news;
     }
-    EXPECT_EQ(ticks, 3000) << solver;  // through the stop (8-16 s) to the cone (from about 25 s)
+    EXPECT_EQ(ticks, 5000) << solver;
     EXPECT_EQ(mallocs, 0) << solver;
     EXPECT_EQ(news, 0) << solver;
+    MetricsReport m;
+    for (const CompiledBlock& b : graph->blocks) b.block->report(m);
+    const auto* rows = m.find("nmpc_calls_with_obstacle_rows");
+    ASSERT_NE(rows, nullptr);
+    EXPECT_GT(std::get<std::int64_t>(*rows), 1000) << solver;  // the constrained QPs were in the window
   }
 }
 
