@@ -45,6 +45,13 @@ blocks:
     type: monitor.limits
   limits_scaled:
     type: monitor.limits
+  # Exp 1 is in an open field ("The orchard", decision 6): no obstacles (one empty slot), so
+  # min_obstacle_clearance is +inf (null in metrics.json); no tree lines, so there is no row_crossings metric.
+  obstacles:
+    type: sources.obstacles
+    params: {capacity: 1}
+  clearance:
+    type: monitor.obstacle_distance
 wires:
   - robot_unscaled.pose -> tracker_unscaled.pose
   - tracker_unscaled.u_lambda -> robot_unscaled.u, limits_unscaled.u
@@ -54,6 +61,8 @@ wires:
   - tracker_unscaled.pose_d[0:2] -> tracking_unscaled.reference
   - robot_scaled.pose[0:2] -> tracking_scaled.position
   - tracker_scaled.pose_d[0:2] -> tracking_scaled.reference
+  - robot_scaled.pose[0:2] -> clearance.position
+  - obstacles.obstacles -> clearance.obstacles
 log:
   period: 0.05
   signals: [robot_unscaled.pose, robot_scaled.pose, tracker_scaled.pose_d, tracker_unscaled.u_lambda,
@@ -78,8 +87,9 @@ metrics:
   e_xy_max_unscaled_after_40s: {signal: "tracking_unscaled.e_xy[0]", reduce: max, from: 40}
   limits_exceeded_s_unscaled: {signal: "limits_unscaled.exceeded[0]", reduce: time_nonzero}
   limits_exceeded_s: {signal: "limits_scaled.exceeded[0]", reduce: time_nonzero}
-  # no obstacles, no tree rows and no time scaling in Exp 1: the issue's common metrics with their neutral values
+  # no obstacles, no tree rows and no time scaling in Exp 1: the common metrics with their neutral values
   time_scale_active_s: {signal: "tracker_scaled.time_scale_active[0]", reduce: time_nonzero}
+  min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}
 plots:
   - file: exp1.png
     title: "Experiment 1: Lyapunov tracking from a 10 m offset, unscaled (6) and λ-scaled (18), c = 0.7"
