@@ -47,7 +47,8 @@ class Log {
     while (std::getline(in, line)) {
       std::stringstream row(line);
       std::string cell;
-      for (std::size_t i = 0; i < cols.size() && std::getline(row, cell, ','); ++i) cols[i]->push_back(std::stod(cell));
+      for (std::size_t i = 0; i < cols.size() && std::getline(row, cell, ','); ++i)
+        cols[i]->push_back(std::stod(cell));
     }
   }
   const std::vector<double>& operator[](const std::string& name) const {
@@ -123,7 +124,8 @@ Experiment run_experiment(const std::string& name, const std::vector<std::string
                           const std::string& tag = "") {
   LoadOptions options;
   options.sets = sets;
-  auto graph = compile_graph(load_graph("graphs/" + name + ".yaml", options));  // tests run from the repository root
+  auto graph =
+      compile_graph(load_graph("graphs/" + name + ".yaml", options));  // tests run from the repository root
   Experiment e;
   e.dir = fs::temp_directory_path() /
           ("trellis_experiments_" + std::to_string(::getpid()) + "_" + name + (tag.empty() ? "" : "_" + tag));
@@ -140,9 +142,9 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
-// The robot's closest approach to obstacle `slot` (5 numbers per slot in obstacles.obstacles) within [from, until]:
-// its clearance to the safe circle (m) and the side the robot passed on. side = +1: the obstacle was on the
-// robot's left while it passed, i.e. the robot passed on the obstacle's right (in its direction of travel);
+// The robot's closest approach to obstacle `slot` (5 numbers per slot in obstacles.obstacles) within [from,
+// until]: its clearance to the safe circle (m) and the side the robot passed on. side = +1: the obstacle was on
+// the robot's left while it passed, i.e. the robot passed on the obstacle's right (in its direction of travel);
 // -1: it passed on the left.
 struct Pass {
   double t = NAN, clearance = HUGE_VAL;
@@ -170,7 +172,8 @@ Pass closest_pass(const Log& L, const std::function<double(std::size_t)>& obstac
 Pass closest_pass(const Log& L, int slot, double from, double until) {
   const auto& ox = L["obstacles.obstacles[" + std::to_string(5 * slot) + "]"];
   const auto& oy = L["obstacles.obstacles[" + std::to_string(5 * slot + 1) + "]"];
-  return closest_pass(L, [&](std::size_t i) { return ox[i]; }, [&](std::size_t i) { return oy[i]; }, from, until);
+  return closest_pass(
+      L, [&](std::size_t i) { return ox[i]; }, [&](std::size_t i) { return oy[i]; }, from, until);
 }
 
 // An operator holding the stick at rest stops the robot: |u| below a small bound over the hold after a settling
@@ -202,8 +205,8 @@ void expect_completed(const Experiment& e, const char* what) {
 TEST(Experiments, Exp1UnscaledPeaksAreSeveralMetresPerSecondAndTheScaledRunStaysInsideItsBound) {
   const Experiment e = run_experiment("exp1");
   const double u_d = 0.7, k_x = 0.6, k_psi = 1.7, c = 0.7;
-  const double u_bound = u_d + k_x * std::sqrt(2 * c);                          // 1.41 m/s (D4)
-  const double r_margin = std::sqrt(2 * c * (k_psi * k_psi + u_d * u_d));       // 2.18 rad/s above |r_d|
+  const double u_bound = u_d + k_x * std::sqrt(2 * c);                     // 1.41 m/s (D4)
+  const double r_margin = std::sqrt(2 * c * (k_psi * k_psi + u_d * u_d));  // 2.18 rad/s above |r_d|
   // Unscaled (6): paper 5.8 m/s and 6.5 rad/s.
   EXPECT_GT(e.metric("max_abs_u_unscaled"), 4.0);
   EXPECT_GT(e.metric("max_abs_r_unscaled"), 5.0);
@@ -212,7 +215,8 @@ TEST(Experiments, Exp1UnscaledPeaksAreSeveralMetresPerSecondAndTheScaledRunStays
   EXPECT_LE(e.metric("max_abs_u"), u_bound + 1e-9);
   const Log& L = e.L();
   L.each(0, 1e9, [&](std::size_t i) {
-    ASSERT_LE(std::abs(L["tracker_scaled/lyap.u[1]"][i] - L["tracker_scaled/reference.rates[1]"][i]), r_margin + 1e-9)
+    ASSERT_LE(std::abs(L["tracker_scaled/lyap.u[1]"][i] - L["tracker_scaled/reference.rates[1]"][i]),
+              r_margin + 1e-9)
         << "t = " << L.t()[i];
   });
   EXPECT_GT(e.metric("max_abs_u"), 1.0);  // the bound is reached (paper: about 1 m/s)
@@ -224,7 +228,8 @@ TEST(Experiments, Exp1UnscaledPeaksAreSeveralMetresPerSecondAndTheScaledRunStays
   // Both reach the reference; the unscaled robot first ("reached the reference trajectory faster").
   EXPECT_LT(e.metric("e_xy_max_after_40s"), 0.05);
   EXPECT_LT(e.metric("e_xy_max_unscaled_after_40s"), 0.05);
-  const double t_unscaled = L.first(0, 1e9, [&](std::size_t i) { return L["tracking_unscaled.e_xy[0]"][i] < 1.0; });
+  const double t_unscaled =
+      L.first(0, 1e9, [&](std::size_t i) { return L["tracking_unscaled.e_xy[0]"][i] < 1.0; });
   const double t_scaled = L.first(0, 1e9, [&](std::size_t i) { return L["tracking_scaled.e_xy[0]"][i] < 1.0; });
   EXPECT_LT(t_unscaled, t_scaled);
 }
@@ -236,7 +241,7 @@ TEST(Experiments, Exp1aOperatorStopsAndTheRobotShortcutsThroughATreeRowAfterARel
   expect_stopped(e, 25, 40, "stop 1");
   expect_stopped(e, 70, 80, "stop 2");
   expect_stopped(e, 140, 160, "stop 3");
-  EXPECT_EQ(e.metric("time_scale_active_s"), 0.0);   // the reference keeps evolving
+  EXPECT_EQ(e.metric("time_scale_active_s"), 0.0);  // the reference keeps evolving
   EXPECT_GT(e.metric("e_xy_at_release1"), 5.0);     // 15 s at 0.7 m/s behind
   EXPECT_GT(e.metric("row_crossings"), 0.0);
   const Log& L = e.L();
@@ -259,8 +264,9 @@ TEST(Experiments, Exp1bWithTimeScalingTheRobotNeverCrossesATreeRow) {
   expect_completed(e, "exp1b");
 }
 
-// An operator holding the stick at rest brings the robot to a stop, with and without time scaling, and in the
-// field re-enactment (GNSS, IMU, disturbance) too.
+// An operator holding the stick at rest brings the robot to a stop (Exp 1B's first 25 s hold; the Exp 1A, 1B and 8
+// tests assert the same for every hold, without time scaling and in the field re-enactment too): slower than
+// 0.1 m/s after 3 s, and less than 2 m travelled in the 21.5 s from then to the release.
 TEST(Experiments, OperatorHoldingTheStickAtRestStopsTheRobot) {
   const Experiment e = run_experiment("exp1b", {"clock.duration=60"}, "stop");
   expect_stopped(e, 25, 50, "exp1b, 25-50 s");
@@ -310,8 +316,8 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
     int slot;
     double from, until;
   };
-  for (const Case& c : {Case{"moving obstacle 1", 3, 5, 35}, Case{"Obs1", 0, 35, 50},
-                        Case{"moving obstacle 2", 4, 55, 70}}) {
+  for (const Case& c :
+       {Case{"moving obstacle 1", 3, 5, 35}, Case{"Obs1", 0, 35, 50}, Case{"moving obstacle 2", 4, 55, 70}}) {
     const Pass p = closest_pass(L, c.slot, c.from, c.until);
     EXPECT_GE(p.clearance, 0.0) << c.name;
     EXPECT_LT(p.clearance, 1.0) << c.name << ": not an encounter";
@@ -322,8 +328,8 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
   EXPECT_EQ(closest_pass(L, 3, 5, 35).side, -1) << "moving obstacle 1";
   EXPECT_EQ(closest_pass(L, 0, 35, 50).side, -1) << "Obs1";
   // Moving obstacle 2 comes head-on at 1 m/s: the CBF backs the robot off and its turn reverses (D6), so the
-  // robot ends up on the obstacle's other side (docs/paper.md, "Experiments", Exp 2A). Only the clearance is claimed.
-  // Manual: Obs2 and Obs3 on their right, against the CBF's left turn.
+  // robot ends up on the obstacle's other side (docs/paper.md, "Experiments", Exp 2A). Only the clearance is
+  // claimed. Manual: Obs2 and Obs3 on their right, against the CBF's left turn.
   for (const Case& c : {Case{"Obs2", 1, 75, 105}, Case{"Obs3", 2, 160, 180}}) {
     const Pass p = closest_pass(L, c.slot, c.from, c.until);
     EXPECT_EQ(p.side, +1) << c.name << " passed on the left";
@@ -338,14 +344,15 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
 // An obstacle dead ahead in an aisle does not deadlock the CBF with the experiments' tuning: the robot gets past
 // it and back onto the reference (Exp 1B's graph with one cone at the aisle centre and no operator).
 TEST(Experiments, ObstacleDeadAheadInAnAisleDoesNotDeadlock) {
-  const Experiment e = run_experiment(
-      "exp1b",
-      {"clock.duration=60", "operator.timeline=[]", "obstacles.static=[[10, 0, 0.6]]",
-       "controller/cbf.enabled=true", "controller/cbf.K=1.0", "controller/cbf.C=0.2", "controller/cbf.k_cbf=4.0",
-       "controller/cbf.r_max=0.5", "controller/cbf.rate_fraction=0.8"},
-      "dead_ahead");
+  const Experiment e =
+      run_experiment("exp1b",
+                     {"clock.duration=60", "operator.timeline=[]", "obstacles.static=[[10, 0, 0.6]]",
+                      "controller/cbf.enabled=true", "controller/cbf.K=1.0", "controller/cbf.C=0.2",
+                      "controller/cbf.k_cbf=4.0", "controller/cbf.r_max=0.5", "controller/cbf.rate_fraction=0.8"},
+                     "dead_ahead");
   const Log& L = e.L();
-  const Pass p = closest_pass(L, [](std::size_t) { return 10.0; }, [](std::size_t) { return 0.0; }, 0, 60);
+  const Pass p = closest_pass(
+      L, [](std::size_t) { return 10.0; }, [](std::size_t) { return 0.0; }, 0, 60);
   EXPECT_GE(e.metric("min_obstacle_clearance"), 0.0);
   EXPECT_LT(p.clearance, 0.5);
   EXPECT_EQ(p.side, -1);  // the CBF's default side
@@ -416,8 +423,8 @@ TEST(Experiments, Exp8FieldSharedControlStopAtHundredSecondsAndObs2OnTheRight) {
   const Log& L = e.L();
   expect_stopped(e, 100, 115, "stop at 100 s");
   EXPECT_GT(e.metric("max_u_a_stop"), 1.0);  // "the surge control increases to u > 1 m/s"
-  EXPECT_GT(L.max("controller/tracker/lambda.active[0]", 100, 115), 0.0);       // Fig. 18
-  EXPECT_GT(L.max("controller/tracker/time_scale.active[0]", 100, 115), 0.0);   // Fig. 19
+  EXPECT_GT(L.max("controller/tracker/lambda.active[0]", 100, 115), 0.0);      // Fig. 18
+  EXPECT_GT(L.max("controller/tracker/time_scale.active[0]", 100, 115), 0.0);  // Fig. 19
   EXPECT_GT(e.metric("e_xy_max_stop"), 2.0);  // "exceeding the chosen threshold of 2 m"
   EXPECT_LT(e.metric("e_xy_max_stop"), 4.0);
   const Pass obs2 = closest_pass(L, 1, 75, 100);
