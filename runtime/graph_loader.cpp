@@ -472,6 +472,8 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
       sink_.error(loc_of(m, file), "metric '" + spec.name + "': 'from' and 'until' are times in seconds");
       continue;
     }
+    // A variant (base:) redefines a metric by giving it the same name.
+    std::erase_if(g_.metrics, [&](const MetricSpec& m) { return m.name == spec.name; });
     g_.metrics.push_back(std::move(spec));
   }
 }
@@ -549,6 +551,8 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
       }
       plot.panels.push_back(std::move(panel));
     }
+    // A variant (base:) redefines a figure by giving it the same file name.
+    std::erase_if(g_.plots, [&](const PlotSpec& x) { return x.file == plot.file; });
     g_.plots.push_back(std::move(plot));
   }
 }

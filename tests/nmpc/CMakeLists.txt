@@ -14,16 +14,20 @@ trellis_test(nmpc_closed_loop_tests SOURCES closed_loop_test.cpp LIBS trellis_nm
 trellis_test(nmpc_fallback_tests SOURCES fallback_test.cpp LIBS trellis_nmpc LABELS nmpc)
 trellis_test(nmpc_alloc_tests SOURCES alloc_test.cpp LIBS trellis_nmpc trellis_runtime trellis_blocks LABELS nmpc)
 
-# Benchmark (not a test): closed-loop orchard simulation, solve-time distribution. Results in docs/nmpc.md.
-add_executable(nmpc_bench bench.cpp)
-target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)
+if(TRELLIS_BUILD_BENCH)
+  # Benchmark (not a test): closed-loop orchard simulation, solve-time distribution. Results in docs/nmpc.md.
+  add_executable(nmpc_bench bench.cpp)
+  target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)
+endif()
 
 # The runtime blocks control.nmpc and reference.waypoints_horizon (BlockHarness), and the NMPC subsystems and
 # experiment graphs (graphs/subsystems/nmpc_*.yaml, graphs/exp3.yaml, graphs/exp4.yaml) through the runtime.
 trellis_test(nmpc_block_tests SOURCES block_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)
 trellis_test(nmpc_graph_tests SOURCES graph_test.cpp LIBS trellis_runtime trellis_blocks LABELS nmpc)
 
-# Benchmark (not a test): compute per control tick of a graph's controller blocks (docs/paper.md, "Lyapunov versus
-# NMPC").
-add_executable(nmpc_controller_bench controller_bench.cpp)
-target_link_libraries(nmpc_controller_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
+if(TRELLIS_BUILD_BENCH)
+  # Benchmark (not a test): compute per control tick of a graph's controller blocks (docs/paper.md, "Lyapunov
+  # versus NMPC").
+  add_executable(nmpc_controller_bench controller_bench.cpp)
+  target_link_libraries(nmpc_controller_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
+endif()

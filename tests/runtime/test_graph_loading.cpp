@@ -164,6 +164,33 @@ TEST(BaseGraphs, AVariantRemovesReplacesAndAddsBlocks) {
   EXPECT_EQ(columns, (std::vector<std::string>{"first/twice.y[0]", "first/twice.y[1]", "halve.y[0]", "halve.y[1]"}));
 }
 
+TEST(BaseGraphs, AVariantRedefinesMetricsAndPlotsOfTheSameName) {
+  const std::string base = R"(
+clock: {base_period: 0.1, duration: 1}
+blocks:
+  t: {type: sources.clock}
+metrics:
+  peak: {signal: t.t, reduce: max}
+plots:
+  - {file: a.png, title: base, panels: [{series: [t.t]}]}
+)";
+  const auto dir = std::filesystem::temp_directory_path() / "trellis_variant_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "base.yaml") << base;
+  auto g = load_graph_text(R"(
+base: base.yaml
+metrics:
+  peak: {signal: t.t, reduce: mean}
+plots:
+  - {file: a.png, title: variant, panels: [{series: [t.t]}]}
+)",
+                           "variant.yaml", dir.string());
+  ASSERT_EQ(g.metrics.size(), 1u);
+  EXPECT_EQ(g.metrics[0].reduce, "mean");
+  ASSERT_EQ(g.plots.size(), 1u);
+  EXPECT_EQ(g.plots[0].title, "variant");
+}
+
 TEST(BaseGraphs, RemovingAnUnknownBlockIsAnError) {
   try {
     load_graph_text("base: with_subsystem.yaml\nremove: [third]\n", "inline.yaml", "tests/runtime/graphs");
