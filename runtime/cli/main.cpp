@@ -73,20 +73,6 @@ int main(int argc, char** argv) {
       else options.cpu = static_cast<int>(number);
     } else if (a == "--lock-memory") {
       options.lock_memory = true;
-    } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
-      const char* v = value(a.c_str());
-      if (!v) return kUsage;
-      char* end = nullptr;
-      const double number = std::strtod(v, &end);
-      if (end == v || *end != '\0') {
-        std::fprintf(stderr, "trellis: %s takes a number, got '%s'\n", a.c_str(), v);
-        return kUsage;
-      }
-      if (a == "--duration") options.duration_s = number;
-      else if (a == "--rt-priority") options.rt_priority = static_cast<int>(number);
-      else options.cpu = static_cast<int>(number);
-    } else if (a == "--lock-memory") {
-      options.lock_memory = true;
     } else if (a == "--no-plots") {
       options.plots = false;
     } else if (a == "-q" || a == "--quiet") {

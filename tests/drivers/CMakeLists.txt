@@ -19,6 +19,7 @@ trellis_test(drivers_block_tests
   LIBS ${_driver_graph_libs}
   LABELS drivers)
 
-# Interposes the C allocator to count allocations, so it is a binary of its own.
+# Counts allocations (it interposes the C allocator), so it is a binary of its own.
 trellis_test(drivers_allocation_tests SOURCES test_driver_allocations.cpp LIBS trellis_driver_blocks trellis_runtime
+  trellis_allocation_counter
   LABELS drivers)

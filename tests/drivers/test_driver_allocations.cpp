@@ -1,6 +1,6 @@
 // The driver blocks allocate nothing in their hooks: every driver stepped with data flowing (sentences, Xbus
 // messages, input events, CAN frames, garbage among them) and through a disconnection, with the C allocator
-// interposed and counted only around the hook calls. The byte streams are prepared before counting.
+// interposed (tests/support/allocation_counter.h) and counted only around the hook calls. The byte streams are prepared before counting.
 
 #include <gtest/gtest.h>
 #include <linux/can.h>
@@ -13,34 +13,7 @@
 #include "runtime/block_harness.h"
 #include "runtime/metrics.h"
 #include "tests/drivers/driver_test_util.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  if (counting) ++allocations;
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
+#include "tests/support/allocation_counter.h"
 
 namespace trellis {
 namespace {
@@ -52,11 +25,7 @@ using driver_test::write_all;
 
 template <class F>
 long count(F&& f) {
-  allocations = 0;
-  counting = true;
-  f();
-  counting = false;
-  return allocations;
+  return testing::count_allocations(f);
 }
 
 TEST(DriverAllocations, TheCounterCounts) {
