@@ -8,9 +8,10 @@
 # The NMPC's wall-clock budget is not enforced (a simulation gives the same signals.csv on a loaded machine); its
 # solve times are measured all the same (metrics.json: solve_time_us_*, nmpc_*). A deployment built on this file
 # sets controller/tracker/nmpc.enforce_time_budget: true.
-# exp2.png and exp2_commands.png come out of this run too (a base graph's plots stay): they show this run.
+# Exp 2's figures are removed: exp4.png and exp4_nmpc.png take their place.
 #   trellis run graphs/exp4.yaml -o out/exp4
 base: exp2.yaml
+remove: [{plot: exp2.png}, {plot: exp2_commands.png}]
 name: exp4
 description: Exp 4 - shared control with the NMPC (Sec. IV-E) as the tracker; the operator steers around the obstacles.
 blocks:

@@ -100,6 +100,7 @@ class Loader {
                   const std::string& prefix, bool top, Exports* exports);
   void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
   void erase_blocks(const std::string& name, bool keep_wires_to_name);
+  void remove_output(const YAML::Node& entry, const std::string& file);
   std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what);
   void parse_blocks(const YAML::Node& blocks, const std::string& file, const std::string& base_dir,
                     const std::string& prefix);
@@ -158,7 +159,8 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
 // A deployment (or variant) file names a base graph, removes some of its blocks, and adds or replaces others:
 //   base: ../exp8.yaml
 //   remove: [stick, operator]      # blocks or subsystem instances, with every wire, log entry, metric and
-//                                  # plot series that touches them
+//                                  # plot series that touches them; {plot: FILE} and {metric: NAME} entries
+//                                  # drop one figure or metric of the base
 //   blocks: {robot: {type: dds.robot_bridge, ...}}   # same name as a base block: replaces it, wires kept
 // The base's clock, solver and seed stay unless this file sets them.
 void Loader::load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
@@ -182,17 +184,40 @@ void Loader::load_base(const YAML::Node& root, const std::string& file, const st
   include_stack_.pop_back();
   if (const YAML::Node remove = root["remove"]) {
     if (!remove.IsSequence()) {
-      sink_.error(loc_of(remove, file), "'remove' lists block names of the base graph");
+      sink_.error(loc_of(remove, file), "'remove' lists what to take out of the base graph: block names, {plot: FILE}, {metric: NAME}");
       return;
     }
     for (const YAML::Node& n : remove) {
-      const std::string name = text_of(n, file, "a block name");
+      if (n.IsMap()) {
+        remove_output(n, file);
+        continue;
+      }
+      const std::string name = text_of(n, file, "a block name, {plot: FILE} or {metric: NAME}");
       if (g_.find_block(name) == nullptr && !instances_.count(name)) {
         sink_.error(loc_of(n, file), "cannot remove '" + name + "': the base graph has no block or subsystem of that name");
         continue;
       }
       erase_blocks(name, /*keep_wires_to_name=*/false);
     }
+  }
+}
+
+// `remove:` entry {plot: FILE} or {metric: NAME}: a figure or a metric of the base graph the variant does not want
+// (its own of the same name would replace it instead; see parse_metrics and parse_plots).
+void Loader::remove_output(const YAML::Node& n, const std::string& file) {
+  if (n.size() != 1) {
+    sink_.error(loc_of(n, file), "a 'remove' entry names one block, {plot: FILE} or {metric: NAME}");
+    return;
+  }
+  check_keys(n, file, {"plot", "metric"}, "a 'remove' entry");
+  if (const YAML::Node plot = n["plot"]) {
+    const std::string name = text_of(plot, file, "the file name of a plot of the base graph");
+    if (std::erase_if(g_.plots, [&](const PlotSpec& p) { return p.file == name; }) == 0)
+      sink_.error(loc_of(plot, file), "cannot remove plot '" + name + "': the base graph has no plot of that file");
+  } else if (const YAML::Node metric = n["metric"]) {
+    const std::string name = text_of(metric, file, "the name of a metric of the base graph");
+    if (std::erase_if(g_.metrics, [&](const MetricSpec& m) { return m.name == name; }) == 0)
+      sink_.error(loc_of(metric, file), "cannot remove metric '" + name + "': the base graph has no metric of that name");
   }
 }
 
@@ -473,7 +498,7 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
       continue;
     }
     // A variant (base:) redefines a metric by giving it the same name.
-    std::erase_if(g_.metrics, [&](const MetricSpec& m) { return m.name == spec.name; });
+    std::erase_if(g_.metrics, [&](const MetricSpec& old) { return old.name == spec.name; });
     g_.metrics.push_back(std::move(spec));
   }
 }

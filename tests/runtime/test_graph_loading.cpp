@@ -191,6 +191,41 @@ plots:
   EXPECT_EQ(g.plots[0].title, "variant");
 }
 
+TEST(BaseGraphs, AVariantRemovesAPlotAndAMetricOfTheBase) {
+  const auto dir = std::filesystem::temp_directory_path() / "trellis_variant_remove_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "base.yaml") << R"(
+clock: {base_period: 0.1, duration: 1}
+blocks:
+  t: {type: sources.clock}
+metrics:
+  peak: {signal: t.t, reduce: max}
+  mean: {signal: t.t, reduce: mean}
+plots:
+  - {file: a.png, title: a, panels: [{series: [t.t]}]}
+  - {file: b.png, title: b, panels: [{series: [t.t]}]}
+)";
+  auto g = load_graph_text("base: base.yaml\nremove: [{plot: a.png}, {metric: peak}]\n", "variant.yaml", dir.string());
+  ASSERT_EQ(g.plots.size(), 1u);
+  EXPECT_EQ(g.plots[0].file, "b.png");
+  ASSERT_EQ(g.metrics.size(), 1u);
+  EXPECT_EQ(g.metrics[0].name, "mean");
+  EXPECT_NE(g.find_block("t"), nullptr);  // the signals stay
+
+  try {
+    load_graph_text("base: base.yaml\nremove: [{plot: c.png}, {metric: peak, plot: b.png}]\n", "variant.yaml",
+                    dir.string());
+    FAIL();
+  } catch (const GraphError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 2u) << e.what();
+    EXPECT_EQ(e.diagnostics()[0].where.str(), "variant.yaml:2:17");
+    EXPECT_NE(std::string(e.what()).find("cannot remove plot 'c.png'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.diagnostics()[1].where.str(), "variant.yaml:2:25");
+    EXPECT_NE(std::string(e.what()).find("names one block, {plot: FILE} or {metric: NAME}"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(BaseGraphs, RemovingAnUnknownBlockIsAnError) {
   try {
     load_graph_text("base: with_subsystem.yaml\nremove: [third]\n", "inline.yaml", "tests/runtime/graphs");
