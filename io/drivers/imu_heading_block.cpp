@@ -3,13 +3,13 @@
 // simulated sensors.imu_heading: heading in the orchard frame, its time of validity and a valid flag, for
 // sensors.pose_assembly's heading / imu_stamp / imu_valid. Decoding in heading_decoder.h.
 
-#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "io/drivers/driver_support.h"
 #include "io/drivers/geodesy.h"
 #include "io/drivers/heading_decoder.h"
+#include "io/drivers/serial_stream.h"
 #include "runtime/registry.h"
 
 namespace trellis::drivers {
@@ -31,16 +31,13 @@ HeadingConfig config_of(const Params& p) {
 class ImuHeadingBlock final : public Block {
  public:
   ImuHeadingBlock(const Params& p, Declarations& d)
-      : path_(device_of(p, "device")),
-        baud_(p.integer("baud")),
+      : port_(device_of(p, "device"), p.integer("baud"), p.real("reopen_interval"), p.real("link_timeout")),
         deadline_(p.real("deadline")),
         prefix_(metric_prefix(p)),
         config_(config_of(p)),
         decoder_(config_) {
-    if (!baud_constant(baud_))
+    if (!baud_constant(p.integer("baud")))
       throw ParamError("baud", "not a standard baud rate (4800, 9600, ..., 115200, ..., 921600)");
-    link_.reopen_interval = p.real("reopen_interval");
-    link_.timeout = p.real("link_timeout");
     heading_ = d.output("heading", 1,
                         "robot heading in the orchard frame (rad, wrapped to (-pi, pi]) of the last "
                         "accepted sample; 0 before the first");
@@ -64,55 +61,17 @@ class ImuHeadingBlock final : public Block {
 
   void initialize() override {
     decoder_ = HeadingDecoder(config_);
-    if (const auto fd = inherited_fd(path_)) {
-      device_.adopt(*fd, true);
-      inherited_ = true;
-    } else {
-      OpenError e;
-      bool tty = false;
-      const int fd2 = open_serial(path_.c_str(), baud_, tty, e);
-      if (fd2 < 0)
-        throw std::runtime_error(
-            "drivers.imu_heading: " + e.message(path_) +
-            " (is the IMU plugged in, and may this user open it? docs/deploy.md, Hardware drivers)");
-      device_.adopt(fd2, false);
-    }
-    link_.opened(0.0);
+    port_.open_or_throw("drivers.imu_heading",
+                        "is the IMU plugged in, and may this user open it? docs/deploy.md, Hardware drivers");
     last_seq_ = 0;
     write_outputs(0.0, false);
   }
 
   void output(const Tick& tick) override {
     const double t = tick.t;
-    if (!device_.is_open() && !inherited_ && link_.should_retry(t)) {
-      OpenError e;
-      bool tty = false;
-      const int fd = open_serial(path_.c_str(), baud_, tty, e);
-      if (fd < 0) {
-        ++link_.reopen_failures;
-        link_.lost(t, e.error);
-      } else {
-        device_.adopt(fd, false);
-        decoder_.reset_stream();
-        ++link_.reopens;
-        link_.opened(t);
-      }
-    }
-    if (device_.is_open()) {
-      int err = 0;
-      bool got = false;
-      const bool alive = drain(device_.fd(), buffer_, kMaxReads, err, [&](std::span<const std::uint8_t> b) {
-        got = true;
-        decoder_.feed(b, t);
-      });
-      if (got) link_.data(t);
-      if (!alive) {
-        if (err != 0) ++link_.read_errors;
-        device_.close();
-        decoder_.reset_stream();
-        link_.lost(t, err);
-      }
-    }
+    port_.poll(
+        t, [&](std::span<const std::uint8_t> bytes) { decoder_.feed(bytes, t); },
+        [&] { decoder_.reset_stream(); });
     const bool fresh = decoder_.sequence() != last_seq_;
     last_seq_ = decoder_.sequence();
     write_outputs(t, fresh);
@@ -120,7 +79,7 @@ class ImuHeadingBlock final : public Block {
     link_time_.record(out(link_out_)[0] == 0.0, t);
   }
 
-  void terminate() override { device_.close(); }
+  void terminate() override { port_.close(); }
 
   void report(MetricsReport& m) const override {
     const HeadingCounts& c = decoder_.counts();
@@ -139,12 +98,10 @@ class ImuHeadingBlock final : public Block {
     m.set(prefix_ + "stale_s", stale_time_.seconds);
     n("link_lost_events", link_time_.events);
     m.set(prefix_ + "link_lost_s", link_time_.seconds);
-    link_.report(m, prefix_);
+    port_.report(m, prefix_);
   }
 
  private:
-  static constexpr int kMaxReads = 16;
-
   void write_outputs(double t, bool fresh) {
     const bool has = decoder_.has_heading();
     out(heading_)[0] = decoder_.heading();
@@ -154,21 +111,16 @@ class ImuHeadingBlock final : public Block {
     const double age = has ? t - decoder_.stamp() : kInf;
     out(age_)[0] = age;
     out(stale_)[0] = age <= deadline_ + 1e-9 ? 0.0 : 1.0;
-    out(link_out_)[0] = link_.up(t) ? 1.0 : 0.0;
+    out(link_out_)[0] = port_.up(t) ? 1.0 : 0.0;
     out(yaw_enu_)[0] = decoder_.yaw_enu();
     out(rejected_)[0] = static_cast<double>(decoder_.rejected());
   }
 
-  std::string path_;
-  long baud_;
+  SerialStream port_;
   double deadline_;
   std::string prefix_;
   HeadingConfig config_;
   HeadingDecoder decoder_;
-  Device device_;
-  bool inherited_ = false;
-  Link link_;
-  std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t last_seq_ = 0;
   ConditionTime stale_time_, link_time_;
   OutputPort heading_, valid_, new_sample_, stamp_, age_, stale_, link_out_, yaw_enu_, rejected_;

@@ -4,11 +4,11 @@
 // sensors.pose_assembly's gnss_position / gnss_stamp / gnss_valid. The parsing and gating live in
 // gnss_receiver.h, the geodesy in geodesy.h; this block reads the port without blocking.
 
-#include <array>
 #include <cmath>
 
 #include "io/drivers/driver_support.h"
 #include "io/drivers/gnss_receiver.h"
+#include "io/drivers/serial_stream.h"
 #include "runtime/registry.h"
 
 namespace trellis::drivers {
@@ -36,13 +36,12 @@ GnssConfig config_of(const Params& p) {
 class NmeaGnssBlock final : public Block {
  public:
   NmeaGnssBlock(const Params& p, Declarations& d)
-      : path_(device_of(p, "device")),
-        baud_(p.integer("baud")),
+      : port_(device_of(p, "device"), p.integer("baud"), p.real("reopen_interval"), p.real("link_timeout")),
         deadline_(p.real("deadline")),
         prefix_(metric_prefix(p)),
         config_(config_of(p)),
         receiver_(config_) {
-    if (!baud_constant(baud_))
+    if (!baud_constant(p.integer("baud")))
       throw ParamError("baud", "not a standard baud rate (4800, 9600, ..., 115200, ..., 921600)");
     const std::vector<double>& datum = p.vector("datum");
     if (std::abs(datum[0]) > 90.0)
@@ -53,8 +52,6 @@ class NmeaGnssBlock final : public Block {
       d.warn(
           "drivers.nmea_gnss: the datum is (0, 0): set it to the orchard's origin (lat, lon, ellipsoidal height); "
           "fixes farther than max_distance from it are rejected");
-    link_.reopen_interval = p.real("reopen_interval");
-    link_.timeout = p.real("link_timeout");
     position_ = d.output("position", 2,
                          "antenna position [x, y] in the orchard frame (m), of the last accepted fix; "
                          "[0, 0] before the first");
@@ -91,24 +88,17 @@ class NmeaGnssBlock final : public Block {
 
   void initialize() override {
     receiver_ = GnssReceiver(config_);
-    open_or_throw();
+    port_.open_or_throw("drivers.nmea_gnss",
+                        "is the receiver plugged in, and may this user open it? docs/deploy.md, Hardware drivers");
     last_fix_seq_ = last_heading_seq_ = 0;
     write_outputs(0.0, false, false);
   }
 
   void output(const Tick& tick) override {
     const double t = tick.t;
-    if (!device_.is_open() && !inherited_ && link_.should_retry(t)) reopen(t);
-    if (device_.is_open()) {
-      int err = 0;
-      bool got = false;
-      const bool alive = drain(device_.fd(), buffer_, kMaxReads, err, [&](std::span<const std::uint8_t> b) {
-        got = true;
-        receiver_.feed(b, t);
-      });
-      if (got) link_.data(t);
-      if (!alive) lose(t, err);
-    }
+    port_.poll(
+        t, [&](std::span<const std::uint8_t> bytes) { receiver_.feed(bytes, t); },
+        [&] { receiver_.reset_stream(); });
     const bool new_fix = receiver_.fix_sequence() != last_fix_seq_;
     const bool new_heading = receiver_.heading_sequence() != last_heading_seq_;
     last_fix_seq_ = receiver_.fix_sequence();
@@ -118,7 +108,7 @@ class NmeaGnssBlock final : public Block {
     link_time_.record(out(link_out_)[0] == 0.0, t);
   }
 
-  void terminate() override { device_.close(); }
+  void terminate() override { port_.close(); }
 
   void report(MetricsReport& m) const override {
     const GnssCounts& c = receiver_.counts();
@@ -147,52 +137,10 @@ class NmeaGnssBlock final : public Block {
     m.set(prefix_ + "stale_s", stale_time_.seconds);
     n("link_lost_events", link_time_.events);
     m.set(prefix_ + "link_lost_s", link_time_.seconds);
-    link_.report(m, prefix_);
+    port_.report(m, prefix_);
   }
 
  private:
-  static constexpr int kMaxReads = 16;
-
-  void open_or_throw() {
-    if (const auto fd = inherited_fd(path_)) {
-      device_.adopt(*fd, /*inherited=*/true);
-      inherited_ = true;
-      link_.opened(0.0);
-      return;
-    }
-    OpenError e;
-    bool tty = false;
-    const int fd = open_serial(path_.c_str(), baud_, tty, e);
-    if (fd < 0)
-      throw std::runtime_error(
-          "drivers.nmea_gnss: " + e.message(path_) +
-          " (is the receiver plugged in, and may this user open it? docs/deploy.md, Hardware drivers)");
-    device_.adopt(fd, false);
-    link_.opened(0.0);
-  }
-
-  void reopen(double t) {
-    OpenError e;
-    bool tty = false;
-    const int fd = open_serial(path_.c_str(), baud_, tty, e);
-    if (fd < 0) {
-      ++link_.reopen_failures;
-      link_.lost(t, e.error);
-      return;
-    }
-    device_.adopt(fd, false);
-    receiver_.reset_stream();
-    ++link_.reopens;
-    link_.opened(t);
-  }
-
-  void lose(double t, int err) {
-    if (err != 0) ++link_.read_errors;
-    device_.close();  // an inherited descriptor (fd:N) is not reopened: its link stays lost
-    receiver_.reset_stream();
-    link_.lost(t, err);
-  }
-
   void write_outputs(double t, bool new_fix, bool new_heading) {
     const bool has = receiver_.has_fix();
     const Eigen::Vector3d& p = receiver_.local();
@@ -205,7 +153,7 @@ class NmeaGnssBlock final : public Block {
     const double age = has ? t - receiver_.fix_stamp() : kInf;
     out(age_)[0] = age;
     out(stale_)[0] = age <= deadline_ + 1e-9 ? 0.0 : 1.0;
-    out(link_out_)[0] = link_.up(t) ? 1.0 : 0.0;
+    out(link_out_)[0] = port_.up(t) ? 1.0 : 0.0;
     out(course_)[0] = receiver_.has_course() ? receiver_.course() : kNaN;
     out(speed_)[0] = receiver_.speed();
     out(heading_)[0] = receiver_.has_heading() ? receiver_.heading() : kNaN;
@@ -217,16 +165,11 @@ class NmeaGnssBlock final : public Block {
     out(rejected_)[0] = static_cast<double>(receiver_.rejected());
   }
 
-  std::string path_;
-  long baud_;
+  SerialStream port_;
   double deadline_;
   std::string prefix_;
   GnssConfig config_;
-  bool inherited_ = false;
   GnssReceiver receiver_;
-  Device device_;
-  Link link_;
-  std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t last_fix_seq_ = 0, last_heading_seq_ = 0;
   ConditionTime stale_time_, link_time_;
   OutputPort position_, stamp_, valid_, new_fix_, quality_, age_, stale_, link_out_, height_, course_, speed_,

@@ -180,6 +180,39 @@ TEST(NmeaGnssBlock, GarbageBadChecksumsAndLongLinesAreRejectedAndCounted) {
   EXPECT_EQ(metric(b, "drivers.gnss.reopens"), 0);
 }
 
+// A recorded log replayed from a file, named by its path: the end of the file is a lost link, the port is reopened
+// every reopen_interval (and read again from the start), and the sentence cut by the end of the file is dropped
+// with the old stream instead of being joined to the first line of the new one (which here, as in a log cut out
+// of a longer one, starts with the end of a line).
+TEST(NmeaGnssBlock, APortNamedByPathIsReopenedAfterItIsLost) {
+  TempDir dir;
+  const std::string cut = gga_at("101530.10", 9.0, 2.7, 4).substr(0, 30);
+  const std::string log = dir.file("replay.nmea", "\r\n" + gga_at("101530.00", 8.0, 2.7, 4) + cut);
+  BlockHarness b("drivers.nmea_gnss", gnss_params(log, ", reopen_interval: 0.5, link_timeout: 0"), opts(0.01));
+  b.initialize();
+  b.step(0.0, 0);
+  EXPECT_EQ(out1(b, "new_fix"), 1.0);
+  EXPECT_NEAR(b.output("position")[0], 8.0, 1e-3);
+  b.step(0.01, 1);  // end of file
+  EXPECT_EQ(out1(b, "link"), 0.0);
+  b.step(0.5, 50);
+  EXPECT_EQ(out1(b, "link"), 0.0) << "the next attempt is due at 0.51 s";
+  EXPECT_EQ(metric(b, "drivers.gnss.reopens"), 0);
+  b.step(0.51, 51);
+  EXPECT_EQ(out1(b, "link"), 1.0);
+  EXPECT_EQ(out1(b, "new_fix"), 1.0) << "the reopened port is read at the same hit";
+  EXPECT_DOUBLE_EQ(out1(b, "stamp"), 0.51);
+  EXPECT_EQ(metric(b, "drivers.gnss.disconnects"), 1);
+  EXPECT_EQ(metric(b, "drivers.gnss.reopens"), 1);
+  EXPECT_EQ(metric(b, "drivers.gnss.reopen_failures"), 0);
+  EXPECT_EQ(metric(b, "drivers.gnss.fixes"), 2);
+  EXPECT_EQ(metric(b, "drivers.gnss.truncated"), 1) << "the cut sentence, dropped at the end of the file";
+  EXPECT_EQ(metric(b, "drivers.gnss.no_checksum"), 0) << "the cut sentence was joined to the next line";
+  EXPECT_EQ(metric(b, "drivers.gnss.bad_checksum"), 0);
+  EXPECT_EQ(metric(b, "drivers.gnss.malformed"), 0);
+  b.block().terminate();
+}
+
 TEST(NmeaGnssBlock, MissingDeviceAndBadParametersAreErrorsBeforeTickZero) {
   BlockHarness b("drivers.nmea_gnss", gnss_params("/dev/trellis-no-such-receiver"), opts(0.01));
   try {
