@@ -26,7 +26,10 @@ find_package(Threads REQUIRED)
 add_library(trellis_warnings INTERFACE)
 target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string concatenation (GCC bug 105329).
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  # GCC 12 also reports members left out of a C++20 designated initializer, although they have default member
+  # initializers (HarnessOptions{.period = 0.1}); later GCCs do not.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers>)
 
 # Every target includes from the repository root: #include "runtime/block.h".
 include_directories(${PROJECT_SOURCE_DIR})
