@@ -5,7 +5,8 @@
 # figure exp1.png and their metrics *_unscaled, lambda_* come out of this run too), with two NMPC loops added:
 #   robot_nmpc   <- tracker_nmpc:   the NMPC called every 10 ms (our rate; warm start shifted by 0.01 s)
 #   robot_nmpc10 <- tracker_nmpc10: the NMPC called every 0.1 s, the paper's 10 Hz, its command held in between
-# Both trackers are graphs/subsystems/nmpc_tracker.yaml, the drop-in for lyapunov_tracker.yaml (docs/nmpc.md).
+# Both trackers are graphs/subsystems/nmpc_tracker.yaml, the drop-in for lyapunov_tracker.yaml (docs/nmpc.md); their
+# obstacles input is left unconnected: an open field.
 # Metrics under the common names (max_abs_u, e_xy_rms, ...) are the 100 Hz NMPC's (they replace exp1's, which
 # named the scaled Lyapunov loop); *_nmpc10 (signals) and paper_rate_* (solver) the 10 Hz NMPC's; *_lyapunov the scaled Lyapunov loop's, side by side.
 # The NMPC's wall-clock budget is not enforced: a simulation must give the same signals.csv on a loaded machine;
@@ -21,9 +22,6 @@ blocks:
   robot_nmpc10:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
-  no_obstacles:
-    type: sources.constant
-    params: {value: [0, 0, 0, 0, 0]}
   tracker_nmpc:
     include: subsystems/nmpc_tracker.yaml
     params:
@@ -48,7 +46,6 @@ blocks:
 wires:
   - robot_nmpc.pose -> tracker_nmpc.pose
   - robot_nmpc10.pose -> tracker_nmpc10.pose
-  - no_obstacles.y -> tracker_nmpc.obstacles, tracker_nmpc10.obstacles
   - tracker_nmpc.u_lambda -> robot_nmpc.u, limits_nmpc.u
   - tracker_nmpc10.u_lambda -> robot_nmpc10.u
   - robot_nmpc.pose[0:2] -> tracking_nmpc.position

@@ -56,16 +56,16 @@ BlockHarness::BlockHarness(const std::string& type, const std::string& params_ya
   std::vector<int> in_width(n_in);
   for (int i = 0; i < n_in; ++i) {
     const InputDecl& in = decl_.inputs()[i];
-    in_width[i] = in.width;
-    if (in.width == kInheritedWidth) {
-      const auto w = options.input_widths.find(in.name);
-      if (w == options.input_widths.end())
-        throw std::invalid_argument("input '" + in.name + "' has an inherited width: give it in input_widths");
-      in_width[i] = w->second;
-    }
     const bool unwired =
         std::find(options.unconnected.begin(), options.unconnected.end(), in.name) != options.unconnected.end();
     if (unwired && !in.optional) throw std::invalid_argument("input '" + in.name + "' is not optional: it must be wired");
+    in_width[i] = in.width;
+    if (in.width == kInheritedWidth) {
+      const auto w = options.input_widths.find(in.name);
+      if (w != options.input_widths.end()) in_width[i] = w->second;
+      else if (unwired) in_width[i] = 0;  // as in a graph: an absent optional input of inherited width is 0 wide
+      else throw std::invalid_argument("input '" + in.name + "' has an inherited width: give it in input_widths");
+    }
     inputs_.emplace_back(in_width[i], 0.0);
     BlockBinding::bind_input(*block_, i, inputs_.back().data(), in_width[i], !unwired);
   }

@@ -24,6 +24,7 @@ struct HarnessOptions {
   std::map<std::string, int> input_widths;  // widths of inputs declared with an inherited width
   std::uint64_t seed = 1;
   std::vector<std::string> unconnected;      // optional inputs left unwired: they read zeros, connected() is false
+                                             // (0 wide if of inherited width and not in input_widths)
 };
 
 class BlockHarness {

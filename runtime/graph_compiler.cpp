@@ -380,6 +380,12 @@ void Compiler::connect() {
 }
 
 void Compiler::resolve_widths() {
+  // An optional input of inherited width that nothing drives is absent: 0 wide (check_inputs() reports an output
+  // that would take its width from it).
+  for (CompiledBlock& b : g_->blocks) {
+    for (std::size_t i = 0; i < b.in_width.size(); ++i)
+      if (b.in_writer[i] < 0 && b.in_width[i] < 0 && b.decl.inputs()[i].optional) b.in_width[i] = 0;
+  }
   std::vector<bool> slice_reported(wires_.size(), false);
   for (bool changed = true; changed;) {
     changed = false;
@@ -456,7 +462,10 @@ void Compiler::check_inputs() {
                                 (in.width > 0 ? std::to_string(in.width) + " wide" : std::string("of any width")) +
                                 (in.doc.empty() ? "" : ": " + in.doc) + ") is not connected");
       } else if (in.width < 0) {
-        sink_.error(cb.loc, "optional input '" + cb.name + "." + in.name + "' has no fixed width; connect it");
+        for (const OutputDecl& o : cb.decl.outputs())
+          if (o.width_of_input == static_cast<int>(i))
+            sink_.error(cb.loc, "output '" + cb.name + "." + o.name + "' takes its width from the optional input '" +
+                                    cb.name + "." + in.name + "', which is not connected; connect it");
       }
     }
   }

@@ -11,8 +11,7 @@
 # between calls. The prediction grid T_s is the separate parameter `stage_period` (0.1 s, Table II's T_s).
 #
 # Inputs: pose [x, y, psi]; obstacles, 5 per slot [x, y, vx, vy, r_safe] (r_safe <= 0: empty slot), constrained by
-# (46) with r_safe = 0.6 m. Unlike lyapunov_tracker.yaml the obstacles input must be wired: a constant
-# [0, 0, 0, 0, 0] when there are none (the runtime has no unconnected inputs of inherited width).
+# (46) with r_safe = 0.6 m; optional: left unconnected (as lyapunov_tracker.yaml has no such input), there are none.
 # The waypoints are given by the including graph, as for lyapunov_tracker.yaml:
 #   tracker: {include: subsystems/nmpc_tracker.yaml, params: {reference: {waypoints: [[0, 0], [30, 0]]}}}
 name: nmpc_tracker
@@ -45,7 +44,7 @@ wires:
   - error.error -> time_scale.error, lambda.error
 inputs:
   pose: pose_in.u              # robot pose [x, y, psi]
-  obstacles: nmpc.obstacles    # [x, y, vx, vy, r_safe] per slot; [0, 0, 0, 0, 0]: none
+  obstacles: nmpc.obstacles    # [x, y, vx, vy, r_safe] per slot; optional (unconnected: none)
 outputs:
   u_lambda: nmpc.u             # tracking command [u, r] (the NMPC's u_0; named as lyapunov_tracker's)
   u_nmpc: nmpc.u               # the same, by its own name

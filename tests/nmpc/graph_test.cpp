@@ -71,17 +71,13 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, -1, 0.3]}
-  none:
-    type: sources.constant
-    params: {value: [0, 0, 0, 0, 0]}
-  tracker:
+  tracker:                     # its obstacles input is left unconnected: none
     include: graphs/subsystems/nmpc_tracker.yaml
     params:
       reference.waypoints: [[0, 0], [40, 0]]
       nmpc.enforce_time_budget: false
 wires:
   - robot.pose -> tracker.pose
-  - none.y -> tracker.obstacles
   - tracker.u_lambda -> robot.u
 metrics:
   e_xy_last: {signal: "tracker.e_xy[0]", reduce: last}

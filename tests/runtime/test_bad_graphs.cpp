@@ -64,7 +64,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"duplicate_block.yaml", "5:3", "block 'c' is defined twice"},
         BadGraph{"wire_into_output.yaml", "8:5", "('y' is an output; a wire ends at an input)"},
         BadGraph{"wrong_sum_widths.yaml", "9:3", "inputs 'u1' (2 wide) and 'u2' (3 wide) of block 's'"},
-        BadGraph{"width_checked_after_resolution.yaml", "7:3", "input 'obstacles' is 3 wide; expected 5 per obstacle"}));
+        BadGraph{"width_checked_after_resolution.yaml", "7:3", "input 'obstacles' is 3 wide; expected 5 per obstacle"},
+        BadGraph{"optional_width_from_nothing.yaml", "4:3",
+                 "output 'probe.echo' takes its width from the optional input 'probe.u', which is not connected"}));
 
 TEST(BadGraph, OutOfRangeNamesTheFieldAndItsRange) {
   try {

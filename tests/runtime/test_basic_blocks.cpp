@@ -49,6 +49,23 @@ wires:
   EXPECT_EQ(output(*g, "clip.y"), (std::vector<double>{1, 0}));
 }
 
+// An optional input of inherited width (test.optional_width, tests/runtime/test_support_blocks.cpp) is 0 wide
+// when nothing drives it, and as wide as its wire otherwise.
+TEST(BasicBlocks, AnUnconnectedOptionalInputOfInheritedWidthIsAbsent) {
+  auto g = first_tick(R"(
+clock: {base_period: 0.1, duration: 1}
+blocks:
+  a: {type: sources.constant, params: {value: [1, 2, 3]}}
+  absent: {type: test.optional_width}
+  wired: {type: test.optional_width, params: {echo: true}}
+wires:
+  - a.y -> wired.u
+)");
+  EXPECT_EQ(output(*g, "absent.y"), (std::vector<double>{0, 0}));
+  EXPECT_EQ(output(*g, "wired.y"), (std::vector<double>{3, 6}));
+  EXPECT_EQ(output(*g, "wired.echo"), (std::vector<double>{1, 2, 3}));
+}
+
 TEST(BasicBlocks, MuxDemuxAndWireSlices) {
   auto g = first_tick(R"(
 clock: {base_period: 0.1, duration: 1}

@@ -29,6 +29,27 @@ class CounterBlock final : public Block {
   OutputPort y_;
 };
 
+// An optional input of inherited width: y = [width of u, sum of u]; with `echo`, also echo = u (as wide as u).
+class OptionalWidthBlock final : public Block {
+ public:
+  OptionalWidthBlock(const Params& p, Declarations& d) {
+    u_ = d.optional_input("u", kInheritedWidth, "anything; absent when unconnected");
+    y_ = d.output("y", 2, "[width of u, sum of u]");
+    if (p.boolean("echo")) echo_ = d.output_like("echo", u_, "u");
+  }
+  void output(const Tick&) override {
+    out<2>(y_) = Eigen::Vector2d(width(u_), in(u_).sum());
+    if (echo_.index >= 0) out(echo_) = in(u_);
+  }
+
+ private:
+  InputPort u_;
+  OutputPort y_, echo_;
+};
+
+TRELLIS_REGISTER_BLOCK((BlockType{"test.optional_width", "Test block with an optional input of inherited width.", "",
+                                  {param::boolean("echo", false, "also output u")},
+                                  factory_of<OptionalWidthBlock>()}));
 TRELLIS_REGISTER_BLOCK((BlockType{"test.needs_gain", "Test block with a required parameter.", "",
                                   {param::real("gain", 0, "", "a gain").required()}, factory_of<NeedsGainBlock>()}));
 TRELLIS_REGISTER_BLOCK((BlockType{"test.counter", "Test block counting its sample hits.", "", {},

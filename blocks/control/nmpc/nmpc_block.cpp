@@ -103,9 +103,9 @@ class NmpcBlock final : public Block {
     window_ = d.input("window", kInheritedWidth,
                       "reference over the horizon, [T_s, (x_d, y_d, psi_d, u_d, r_d) for k = 0..N] "
                       "(reference.waypoints_horizon's 'window')");
-    obstacles_ = d.input("obstacles", kInheritedWidth,
-                         "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot, r_safe <= 0: absent (wire a "
-                         "constant [0, 0, 0, 0, 0] for none); predicted with constant velocity");
+    obstacles_ = d.optional_input("obstacles", kInheritedWidth,
+                                  "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot, r_safe <= 0: absent "
+                                  "(unconnected: no obstacles); predicted with constant velocity");
     u_ = d.output("u", 2, "the first input of the optimal plan [u (m/s), r (rad/s)], within the bounds");
     status_ = d.output("status", 1,
                        "0 solved, 1 max_iterations, 2 timeout, 3 line_search_failed, 4 qp_failed, 5 invalid_input");
@@ -391,7 +391,7 @@ BlockType nmpc_type() {
           "dense interior-point QP, warm-started from the previous plan shifted by the block's period "
           "(docs/nmpc.md). Inputs: pose; window = [T_s, (x_d, y_d, psi_d, u_d, r_d) for k = 0..N] from "
           "reference.waypoints_horizon (its first element must equal stage_period, else every call is invalid "
-          "input and falls back); obstacles, 5 per slot [x, y, vx, vy, r_safe], r_safe <= 0 absent (a constant [0, 0, 0, 0, 0] for none), "
+          "input and falls back); obstacles (optional: unconnected, there are none), 5 per slot [x, y, vx, vy, r_safe], r_safe <= 0 absent, "
           "predicted with constant velocity, the nearest max_obstacles used. u_{-1} of the smoothing term is the "
           "block's own last output. Output u (always within the bounds: the solution, or the solver's fallback, "
           "the shifted previous plan or a stop), status, fallback, iterations, constraints and the predicted plan; "
