@@ -1,6 +1,8 @@
 #include "runtime/simulator.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <set>
 #include <stdexcept>
@@ -111,10 +113,13 @@ bool Simulator::step() {
     minor_k_ = k_;
     try {
       integrator_->advance(graph_.time_of(k_ + 1), graph_.xc.data());
-    } catch (...) {
+    } catch (const std::exception& e) {
       // A block that threw inside a solver evaluation is the real cause; report it rather than the solver.
       if (derivative_failure_) std::rethrow_exception(derivative_failure_);
-      throw;
+      // So is a non-finite input or state, which no step size can integrate; name it for the user.
+      const std::string culprit = non_finite_continuous_values();
+      if (culprit.empty()) throw;
+      throw std::runtime_error(culprit + " (" + e.what() + ")");
     }
   }
   ++k_;
@@ -134,6 +139,35 @@ bool Simulator::inputs_of_continuous_part_changed() {
   }
   boundary_known_ = true;
   return changed;
+}
+
+// The first continuous block whose input or state is NaN or infinite, as "input 'robot.u' = [inf, 1] is not
+// finite"; empty when all are finite. Called on a solver failure only.
+std::string Simulator::non_finite_continuous_values() const {
+  auto listed = [](const double* v, int n) {
+    std::string text = "[";
+    for (int i = 0; i < n; ++i) {
+      char number[32];
+      const auto end = std::to_chars(number, number + sizeof number, v[i]).ptr;
+      text += (i > 0 ? ", " : "") + std::string(number, end);
+    }
+    return text + "]";
+  };
+  auto finite = [](const double* v, int n) { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
+  for (const CompiledBlock& b : graph_.blocks) {
+    if (b.sample_time.kind != SampleTime::Kind::Continuous) continue;
+    for (std::size_t i = 0; i < b.in_width.size(); ++i) {
+      if (b.in_writer[i] < 0) continue;
+      const double* v = graph_.signals.data() + b.in_offset[i];
+      if (!finite(v, b.in_width[i]))
+        return "input '" + b.name + "." + b.decl.inputs()[i].name + "' = " + listed(v, b.in_width[i]) +
+               " is not finite";
+    }
+    if (b.nxc > 0 && !finite(graph_.xc.data() + b.xc_offset, b.nxc))
+      return "the continuous state of '" + b.name + "' = " + listed(graph_.xc.data() + b.xc_offset, b.nxc) +
+             " is not finite";
+  }
+  return {};
 }
 
 bool Simulator::evaluate_derivative(void* self_ptr, double t, const double* x, double* dxdt) {

@@ -48,6 +48,7 @@ class Simulator {
  private:
   static bool evaluate_derivative(void* self, double t, const double* x, double* dxdt);
   bool inputs_of_continuous_part_changed();
+  std::string non_finite_continuous_values() const;
 
   CompiledGraph& graph_;
   std::vector<Block*> ordered_;          // blocks in execution order

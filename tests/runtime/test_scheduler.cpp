@@ -216,6 +216,40 @@ log: {signals: [robot.pose, command.y]}
   EXPECT_EQ(a, read_file(base / "c" / "signals.csv"));
 }
 
+// A division by zero reaching the plant: the solver cannot integrate it, and the error names the input (not only
+// CVODE's flag); what was logged up to the failure stays.
+TEST(Run, ANonFiniteInputToTheContinuousPartIsNamed) {
+  auto g = compile_text(R"(
+clock: {base_period: 0.01, duration: 5}
+blocks:
+  one: {type: sources.constant, params: {value: [1]}}
+  divisor: {type: sources.step, params: {step_time: 1, initial: [1], final: [0]}}
+  surge: {type: math.product, params: {ops: "*/"}}
+  turn: {type: sources.constant, params: {value: [0.5]}}
+  command: {type: math.mux, params: {widths: [1, 1]}}
+  robot: {type: plant.unicycle}
+wires:
+  - one.y -> surge.u1
+  - divisor.y -> surge.u2
+  - surge.y -> command.u1
+  - turn.y -> command.u2
+  - command.y -> robot.u
+log: {signals: [robot.pose]}
+)");
+  const fs::path dir = fs::temp_directory_path() / "trellis_non_finite";
+  fs::remove_all(dir);
+  try {
+    run_simulation(*g, dir.string());
+    FAIL() << "the run went through an infinite input";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("at t = 1.000000 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("input 'robot.u' = [inf, 0.5] is not finite"), std::string::npos) << what;
+  }
+  const std::string log = read_file(dir / "signals.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 101) << "the header and ticks 0 .. 100 (t = 1 s)";
+}
+
 TEST(Run, ComputesDeclaredMetrics) {
   auto g = compile_text(R"(
 clock: {base_period: 0.1, duration: 10}
