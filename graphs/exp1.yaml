@@ -45,13 +45,16 @@ blocks:
     type: monitor.limits
   limits_scaled:
     type: monitor.limits
-  # Exp 1 is in an open field ("The orchard", decision 6): no obstacles (one empty slot), so
-  # min_obstacle_clearance is +inf (null in metrics.json); no tree lines, so there is no row_crossings metric.
+  # Exp 1 is in an open field ("The orchard", decision 6): no obstacles (one empty slot) and no tree lines, so
+  # min_obstacle_clearance is +inf (null in metrics.json) and row_crossings 0.
   obstacles:
     type: sources.obstacles
     params: {capacity: 1}
   clearance:
     type: monitor.obstacle_distance
+  rows:
+    type: monitor.tree_rows
+    params: {scene: orchards/open_field.yaml}
 wires:
   - robot_unscaled.pose -> tracker_unscaled.pose
   - tracker_unscaled.u_lambda -> robot_unscaled.u, limits_unscaled.u
@@ -62,6 +65,7 @@ wires:
   - robot_scaled.pose[0:2] -> tracking_scaled.position
   - tracker_scaled.pose_d[0:2] -> tracking_scaled.reference
   - robot_scaled.pose[0:2] -> clearance.position
+  - robot_scaled.pose -> rows.pose
   - obstacles.obstacles -> clearance.obstacles
 log:
   period: 0.05
@@ -90,6 +94,7 @@ metrics:
   # no obstacles, no tree rows and no time scaling in Exp 1: the common metrics with their neutral values
   time_scale_active_s: {signal: "tracker_scaled.time_scale_active[0]", reduce: time_nonzero}
   min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}
+  row_crossings: {signal: "rows.crossings[0]", reduce: last}
 plots:
   - file: exp1.png
     title: "Experiment 1: Lyapunov tracking from a 10 m offset, unscaled (6) and λ-scaled (18), c = 0.7"

@@ -40,11 +40,14 @@ blocks:
     type: monitor.tracking_error
   tracking_nmpc10:
     type: monitor.tracking_error
+  rows_nmpc:                         # the open field of exp1.yaml: row_crossings 0
+    type: monitor.tree_rows
+    params: {scene: orchards/open_field.yaml}
   limits_nmpc:                       # Table II's bounds: any time over them would be a bug
     type: monitor.limits
     params: {u_max: 1.0, r_max: 0.5}
 wires:
-  - robot_nmpc.pose -> tracker_nmpc.pose
+  - robot_nmpc.pose -> tracker_nmpc.pose, rows_nmpc.pose
   - robot_nmpc10.pose -> tracker_nmpc10.pose
   - tracker_nmpc.u_lambda -> robot_nmpc.u, limits_nmpc.u
   - tracker_nmpc10.u_lambda -> robot_nmpc10.u
@@ -66,6 +69,7 @@ metrics:
   e_xy_max_after_40s: {signal: "tracking_nmpc.e_xy[0]", reduce: max, from: 40}
   time_scale_active_s: {signal: "tracker_nmpc.time_scale_active[0]", reduce: time_nonzero}
   limits_exceeded_s: {signal: "limits_nmpc.exceeded[0]", reduce: time_nonzero}
+  row_crossings: {signal: "rows_nmpc.crossings[0]", reduce: last}
   lambda_max: {signal: "tracker_nmpc.lambda[0]", reduce: max}                  # 1: no lambda-scaling
   lambda_active_s: {signal: "tracker_nmpc.lambda_active[0]", reduce: time_nonzero}
   nmpc_status_max: {signal: "tracker_nmpc.nmpc_status[0]", reduce: max}

@@ -79,6 +79,7 @@ Scene parse_scene(const std::string& yaml_text, const std::string& source) {
   Scene scene;
   if (const YAML::Node rows = root["tree_rows"]) {
     if (!rows.IsSequence()) fail(source, rows, "tree_rows is not a list; expected [[x0, y0, x1, y1], ...]");
+    scene.lists_tree_rows = true;
     for (const YAML::Node& row : rows) {
       if (!row.IsSequence() || row.size() != 4) fail(source, row, "a tree row is not [x0, y0, x1, y1]");
       scene.tree_rows.push_back({{number(source, row[0], "x0"), number(source, row[1], "y0")},

@@ -35,6 +35,7 @@ struct SceneObstacle {
 
 struct Scene {
   std::vector<Segment> tree_rows;
+  bool lists_tree_rows = false;  // the file has a tree_rows key (`tree_rows: []` is an open field)
   std::vector<SceneObstacle> obstacles;         // static
   std::vector<SceneObstacle> moving_obstacles;  // constant velocity
   std::vector<double> aisle_centres;

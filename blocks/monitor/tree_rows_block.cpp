@@ -22,16 +22,21 @@ class TreeRowsBlock final : public Block {
         length_(p.real("length")),
         width_(p.real("width")),
         radius_(p.real("radius")) {
+    bool open_field = false;  // a scene that lists no tree rows on purpose: clearance +inf, no crossings
     if (const std::string& path = p.text("scene"); !path.empty()) {
       try {
-        lines_ = laws::load_scene(path).tree_rows;
+        const laws::Scene scene = laws::load_scene(path);
+        lines_ = scene.tree_rows;
+        open_field = scene.lists_tree_rows && lines_.empty();
       } catch (const laws::SceneError& e) {
         throw ParamError("scene", e.what());
       }
     }
     const Eigen::MatrixXd& rows = p.matrix("tree_rows");
     for (Eigen::Index r = 0; r < rows.rows(); ++r) lines_.push_back({{rows(r, 0), rows(r, 1)}, {rows(r, 2), rows(r, 3)}});
-    if (lines_.empty()) throw ParamError("scene", "no tree lines: give a scene file with tree_rows, or tree_rows");
+    if (lines_.empty() && !open_field)
+      throw ParamError("scene", "no tree lines: give a scene file with tree_rows (`tree_rows: []` for an open "
+                                "field), or tree_rows");
     sides_.assign(lines_.size(), 0.0);
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)]");
     clearance_ = d.output("clearance", 1,
@@ -106,7 +111,8 @@ class TreeRowsBlock final : public Block {
 BlockType tree_rows_type() {
   return {"monitor.tree_rows",
           "Footprint clearance to the nearest tree line, and tree-line crossings (row_crossings).",
-          "Tree lines are segments from a scene file (tree_rows) and/or the tree_rows parameter. clearance: the "
+          "Tree lines are segments from a scene file (tree_rows; an empty list is an open field, with clearance "
+          "+inf and no crossings) and/or the tree_rows parameter. clearance: the "
           "smallest signed distance between the robot's footprint and a tree line, exact: a rectangle of "
           "length x width centred on the pose and aligned with the heading (default, the 1 m x 1 m Husky of "
           "Sec. V-A), or a circle of `radius` around the centre; < 0 when the footprint overlaps a line. crossings: "

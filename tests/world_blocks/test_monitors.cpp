@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -181,8 +184,22 @@ TEST(WorldTreeRows, RectangleClearanceMatchesDenseSampling) {
   }
 }
 
-TEST(WorldTreeRows, NeedsTreeLines) {
+TEST(WorldTreeRows, NeedsTreeLinesOrAnOpenField) {
   EXPECT_ANY_THROW(BlockHarness("monitor.tree_rows", "{}"));
+  // A scene without a tree_rows key (obstacles only) is not taken for an open field.
+  const std::filesystem::path obstacles_only = std::filesystem::temp_directory_path() / "trellis_obstacles_only.yaml";
+  std::ofstream(obstacles_only) << "obstacles: [{name: cone, x: 1, y: 0}]\n";
+  EXPECT_ANY_THROW(BlockHarness("monitor.tree_rows", "{scene: '" + obstacles_only.string() + "'}"));
+  // `tree_rows: []` is one: no line to touch or cross.
+  BlockHarness b("monitor.tree_rows", "{scene: graphs/orchards/open_field.yaml}");
+  b.initialize();
+  for (int k = 0; k < 3; ++k) {
+    b.set_input("pose", {0.0, 2.0 * k, kPi / 2});
+    b.step(0.1 * k, k);
+  }
+  EXPECT_EQ(b.output("clearance")[0], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(b.output("nearest_row")[0], -1.0);
+  EXPECT_EQ(b.output("crossings")[0], 0.0);
 }
 
 // ---- limits ----
