@@ -171,11 +171,9 @@ class CanSideStickBlock final : public Block {
     n("send_failures", send_failures_);
     n("send_clamped", clamped_);
     n("final_frames_sent", final_sent_);
-    n("stale_events", stale_time_.events);
-    m.set(prefix_ + "stale_s", stale_time_.seconds);
+    stale_time_.report(m, prefix_, "stale");
     m.set(prefix_ + "bus_off_s", bus_off_time_.seconds);
-    n("released_events", released_time_.events);
-    m.set(prefix_ + "released_s", released_time_.seconds);
+    released_time_.report(m, prefix_, "released");
     link_.report(m, prefix_);
   }
 

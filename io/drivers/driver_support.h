@@ -93,6 +93,11 @@ struct ConditionTime {
     active = now;
     last_t = t;
   }
+  // metrics.json: <prefix><what>_events and <prefix><what>_s.
+  void report(MetricsReport& m, const std::string& prefix, const char* what) const {
+    m.set(prefix + what + "_events", static_cast<std::int64_t>(events));
+    m.set(prefix + what + "_s", seconds);
+  }
 };
 
 inline std::string metric_prefix(const Params& p) { return "drivers." + p.text("metrics_name") + "."; }

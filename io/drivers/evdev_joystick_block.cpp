@@ -144,12 +144,9 @@ class EvdevJoystickBlock final : public Block {
     n("rejected", c.rejected);
     n("out_of_range", c.out_of_range);
     n("syn_dropped", c.syn_dropped);
-    n("released_events", released_time_.events);
-    m.set(prefix_ + "released_s", released_time_.seconds);
-    n("stop_events", stop_time_.events);
-    m.set(prefix_ + "stop_s", stop_time_.seconds);
-    n("link_lost_events", lost_time_.events);
-    m.set(prefix_ + "link_lost_s", lost_time_.seconds);
+    released_time_.report(m, prefix_, "released");
+    stop_time_.report(m, prefix_, "stop");
+    lost_time_.report(m, prefix_, "link_lost");
     link_.report(m, prefix_);
   }
 

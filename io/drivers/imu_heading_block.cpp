@@ -94,10 +94,8 @@ class ImuHeadingBlock final : public Block {
     n("device_errors", c.device_errors);
     n("garbage_bytes", decoder_.garbage_bytes());
     n("rejected", decoder_.rejected());
-    n("stale_events", stale_time_.events);
-    m.set(prefix_ + "stale_s", stale_time_.seconds);
-    n("link_lost_events", link_time_.events);
-    m.set(prefix_ + "link_lost_s", link_time_.seconds);
+    stale_time_.report(m, prefix_, "stale");
+    link_time_.report(m, prefix_, "link_lost");
     port_.report(m, prefix_);
   }
 

@@ -133,10 +133,8 @@ class NmeaGnssBlock final : public Block {
     n("gated_quality", c.gated_quality);
     n("gated_hdop", c.gated_hdop);
     n("rejected", receiver_.rejected());
-    n("stale_events", stale_time_.events);
-    m.set(prefix_ + "stale_s", stale_time_.seconds);
-    n("link_lost_events", link_time_.events);
-    m.set(prefix_ + "link_lost_s", link_time_.seconds);
+    stale_time_.report(m, prefix_, "stale");
+    link_time_.report(m, prefix_, "link_lost");
     port_.report(m, prefix_);
   }
 
