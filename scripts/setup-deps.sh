@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libsundials-dev
-  libgtest-dev googletest libbenchmark-dev
+  libgtest-dev googletest
   cyclonedds-dev cyclonedds-tools      # idlc lives in cyclonedds-tools
   coinor-libipopt-dev                  # reference solver for the NMPC tests
   zlib1g-dev libfreetype-dev fonts-dejavu-core   # PNG plots
