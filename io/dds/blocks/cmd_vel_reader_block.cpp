@@ -8,7 +8,7 @@
 namespace trellis::dds::blocks {
 namespace {
 
-class CmdVelReaderBlock final : public Block {
+class CmdVelReaderBlock final : public HeldSampleReaderBlock {
  public:
   CmdVelReaderBlock(const Params& p, Declarations& d)
       : settings_(resolve_domain(p)),
@@ -19,10 +19,7 @@ class CmdVelReaderBlock final : public Block {
         prefix_(metric_prefix(topic_)) {
     held_.deadline_s = p.real("deadline");
     u_ = d.output("u", 2, "[u (m/s), r (rad/s)] = [linear.x, angular.z] of the held command; 0 while stale");
-    valid_ = d.output("valid", 1, "1 while a valid command younger than the deadline is held");
-    stale_ = d.output("stale", 1, "1 - valid");
-    age_ = d.output("age", 1, "age of the held command (s, monotonic clock), +inf before the first");
-    rejected_ = d.output("rejected", 1, "commands rejected so far (non-finite or beyond the limits)");
+    declare_status_outputs(d, "command", "commands rejected so far (non-finite or beyond the limits)");
   }
 
   void initialize() override {
@@ -58,12 +55,8 @@ class CmdVelReaderBlock final : public Block {
     }
   }
   void write_outputs(double age) {
-    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    const bool fresh = write_status_outputs(age);
     out<2>(u_) = fresh ? Eigen::Vector2d(u_value_, r_value_) : Eigen::Vector2d::Zero();
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
-    out(stale_)[0] = fresh ? 0.0 : 1.0;
-    out(age_)[0] = age;
-    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
   }
 
   DomainSettings settings_;
@@ -72,13 +65,12 @@ class CmdVelReaderBlock final : public Block {
   bool stamped_;
   failsafe::TwistLimits limits_;
   std::string prefix_;
-  HeldSample held_;
   double u_value_ = 0.0, r_value_ = 0.0;
   BlockReader<msg::Twist> reader_;
   BlockReader<msg::TwistStamped> stamped_reader_;
   msg::Twist msg_{};
   msg::TwistStamped stamped_msg_{};
-  OutputPort u_, valid_, stale_, age_, rejected_;
+  OutputPort u_;
 };
 
 BlockType cmd_vel_reader_type() {

@@ -145,4 +145,34 @@ struct HeldSample {
   }
 };
 
+// A reader block with a held sample: its status outputs, declared and written alike by every reader.
+//   valid     1 while a valid sample younger than the deadline is held
+//   stale     1 - valid
+//   age       of the held sample (s, monotonic clock), +inf before the first
+//   rejected  messages rejected so far
+class HeldSampleReaderBlock : public Block {
+ protected:
+  // `sample` names what is held in the port docs ("command", "pose"); `rejected_doc` documents `rejected`.
+  void declare_status_outputs(Declarations& d, const std::string& sample, const std::string& rejected_doc) {
+    valid_ = d.output("valid", 1, "1 while a valid " + sample + " younger than the deadline is held");
+    stale_ = d.output("stale", 1, "1 - valid");
+    age_ = d.output("age", 1, "age of the held " + sample + " (s, monotonic clock), +inf before the first");
+    rejected_ = d.output("rejected", 1, rejected_doc);
+  }
+  // Writes them for the held sample's `age`; returns whether it is fresh.
+  bool write_status_outputs(double age) {
+    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    out(valid_)[0] = fresh ? 1.0 : 0.0;
+    out(stale_)[0] = fresh ? 0.0 : 1.0;
+    out(age_)[0] = age;
+    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
+    return fresh;
+  }
+
+  HeldSample held_;
+
+ private:
+  OutputPort valid_, stale_, age_, rejected_;
+};
+
 }  // namespace trellis::dds::blocks

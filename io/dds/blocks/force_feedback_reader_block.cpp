@@ -10,7 +10,7 @@
 namespace trellis::dds::blocks {
 namespace {
 
-class ForceFeedbackReaderBlock final : public Block {
+class ForceFeedbackReaderBlock final : public HeldSampleReaderBlock {
  public:
   ForceFeedbackReaderBlock(const Params& p, Declarations& d)
       : settings_(resolve_domain(p)),
@@ -23,10 +23,7 @@ class ForceFeedbackReaderBlock final : public Block {
     target_ = d.output("target", 2, "[pitch, roll] the stick should follow; (0, 0) while stale or disabled");
     stiffness_ = d.output("stiffness", 2, "[pitch_stiffness, roll_stiffness] of the held target");
     enabled_ = d.output("enabled", 1, "1 while a fresh, enabled target is held");
-    valid_ = d.output("valid", 1, "1 while a valid target younger than the deadline is held");
-    stale_ = d.output("stale", 1, "1 - valid");
-    age_ = d.output("age", 1, "age of the held target (s, monotonic clock), +inf before the first");
-    rejected_ = d.output("rejected", 1, "messages rejected so far");
+    declare_status_outputs(d, "target", "messages rejected so far");
   }
 
   void initialize() override {
@@ -51,16 +48,12 @@ class ForceFeedbackReaderBlock final : public Block {
 
  private:
   void write_outputs(double age) {
-    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    const bool fresh = write_status_outputs(age);
     const bool use = held_.has && (fresh || hold_) && value_.enabled;
     out<2>(target_) = use ? Eigen::Vector2d(std::clamp(value_.pitch, -1.0, 1.0), std::clamp(value_.roll, -1.0, 1.0))
                           : Eigen::Vector2d::Zero();
     out<2>(stiffness_) = Eigen::Vector2d(value_.pitch_stiffness, value_.roll_stiffness);
     out(enabled_)[0] = use && fresh ? 1.0 : 0.0;
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
-    out(stale_)[0] = fresh ? 0.0 : 1.0;
-    out(age_)[0] = age;
-    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
   }
 
   DomainSettings settings_;
@@ -69,10 +62,9 @@ class ForceFeedbackReaderBlock final : public Block {
   bool hold_;
   double max_delay_;
   std::string prefix_;
-  HeldSample held_;
   BlockReader<msg::ForceFeedbackTarget> reader_;
   msg::ForceFeedbackTarget m_{}, value_{};
-  OutputPort target_, stiffness_, enabled_, valid_, stale_, age_, rejected_;
+  OutputPort target_, stiffness_, enabled_;
 };
 
 BlockType force_feedback_reader_type() {

@@ -10,7 +10,7 @@
 namespace trellis::dds::blocks {
 namespace {
 
-class ObstacleReaderBlock final : public Block {
+class ObstacleReaderBlock final : public HeldSampleReaderBlock {
  public:
   ObstacleReaderBlock(const Params& p, Declarations& d)
       : settings_(resolve_domain(p)),
@@ -29,10 +29,7 @@ class ObstacleReaderBlock final : public Block {
     obstacles_ = d.output("obstacles", 5 * capacity_,
                           "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot; r_safe = 0: absent");
     count_ = d.output("count", 1, "number of present obstacles");
-    stale_ = d.output("stale", 1, "1 when no valid list is younger than the deadline (or none arrived)");
-    valid_ = d.output("valid", 1, "1 - stale");
-    age_ = d.output("age", 1, "age of the held list (s, monotonic clock), +inf before the first");
-    rejected_ = d.output("rejected", 1, "messages rejected so far");
+    declare_status_outputs(d, "list", "messages rejected so far");
   }
 
   void initialize() override {
@@ -79,7 +76,7 @@ class ObstacleReaderBlock final : public Block {
   }
 
   void write_outputs(double age) {
-    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    const bool fresh = write_status_outputs(age);
     auto y = out(obstacles_);
     if (!fresh && clear_when_stale_) {
       y.setZero();
@@ -88,10 +85,6 @@ class ObstacleReaderBlock final : public Block {
       y = Eigen::Map<const Eigen::VectorXd>(value_.data(), static_cast<Eigen::Index>(value_.size()));
       out(count_)[0] = count_value_;
     }
-    out(stale_)[0] = fresh ? 0.0 : 1.0;
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
-    out(age_)[0] = age;
-    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
   }
 
   DomainSettings settings_;
@@ -103,12 +96,11 @@ class ObstacleReaderBlock final : public Block {
   double max_delay_;
   std::string prefix_;
   failsafe::ObstacleLimits limits_;
-  HeldSample held_;
   std::vector<double> value_;
   int count_value_ = 0;
   BlockReader<msg::ObstacleArray> reader_;
   Sample<msg::ObstacleArray> msg_{msg::kMaxObstacles};
-  OutputPort obstacles_, count_, stale_, valid_, age_, rejected_;
+  OutputPort obstacles_, count_;
 };
 
 BlockType obstacle_reader_type() {

@@ -11,7 +11,7 @@
 namespace trellis::dds::blocks {
 namespace {
 
-class PoseReaderBlock final : public Block {
+class PoseReaderBlock final : public HeldSampleReaderBlock {
  public:
   PoseReaderBlock(const Params& p, Declarations& d)
       : settings_(resolve_domain(p)),
@@ -25,10 +25,7 @@ class PoseReaderBlock final : public Block {
     limits_.quaternion_norm_tolerance = p.real("quaternion_tolerance");
     held_.deadline_s = p.real("deadline");
     pose_ = d.output("pose", 3, "[x (m), y (m), psi (rad)] of the last valid sample; initial_pose before the first");
-    stale_ = d.output("stale", 1, "1 when no valid sample is younger than the deadline (or none arrived), else 0");
-    valid_ = d.output("valid", 1, "1 - stale");
-    age_ = d.output("age", 1, "age of the held sample (s, monotonic clock), +inf before the first");
-    rejected_ = d.output("rejected", 1, "messages rejected so far (non-finite, out of range, malformed, late)");
+    declare_status_outputs(d, "sample", "messages rejected so far (non-finite, out of range, malformed, late)");
   }
 
   void initialize() override {
@@ -69,12 +66,8 @@ class PoseReaderBlock final : public Block {
   }
 
   void write_outputs(double age) {
-    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
+    write_status_outputs(age);
     out<3>(pose_) = Eigen::Vector3d(value_.x, value_.y, value_.psi);
-    out(stale_)[0] = fresh ? 0.0 : 1.0;
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
-    out(age_)[0] = age;
-    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
   }
 
   DomainSettings settings_;
@@ -85,13 +78,12 @@ class PoseReaderBlock final : public Block {
   std::vector<double> initial_;
   std::string prefix_;
   failsafe::PoseLimits limits_;
-  HeldSample held_;
   failsafe::PlanarPose value_;
   BlockReader<msg::PoseStamped> pose_reader_;
   BlockReader<msg::Odometry> odom_reader_;
   msg::PoseStamped pose_msg_{};
   msg::Odometry odom_{};
-  OutputPort pose_, stale_, valid_, age_, rejected_;
+  OutputPort pose_;
 };
 
 BlockType pose_reader_type() {

@@ -9,7 +9,7 @@
 namespace trellis::dds::blocks {
 namespace {
 
-class TelemetryReaderBlock final : public Block {
+class TelemetryReaderBlock final : public HeldSampleReaderBlock {
  public:
   TelemetryReaderBlock(const Params& p, Declarations& d)
       : settings_(resolve_domain(p)), topic_(topic_of(p)), qos_(qos_of(p)), prefix_(metric_prefix(topic_)) {
@@ -26,17 +26,14 @@ class TelemetryReaderBlock final : public Block {
     mode_ = d.output("mode", 1, "0 automatic, 1 shared, 2 manual, 3 stopped");
     flags_ = d.output("flags", 1, "watchdog_flags (see dds.telemetry_writer)");
     counts_ = d.output("counts", 3, "[robot tick, late ticks, messages rejected by the robot]");
-    valid_ = d.output("valid", 1, "1 while a valid message younger than the deadline is held");
-    stale_ = d.output("stale", 1, "1 - valid");
-    age_ = d.output("age", 1, "age of the held message (s, monotonic clock), +inf before the first");
-    rejected_ = d.output("rejected", 1, "messages rejected here so far (non-finite values, bad mode)");
+    declare_status_outputs(d, "message", "messages rejected here so far (non-finite values, bad mode)");
   }
 
   void initialize() override {
     reader_.open(settings_, topic_, qos_);
     for (OutputPort p : {error_, lambda_, V_, h_, epsilon_, weights_, cbf_, u_a_, u_, mode_, flags_, counts_})
       out(p).setZero();
-    write_status(failsafe::kInf);
+    write_status_outputs(failsafe::kInf);
   }
 
   void output(const Tick& tick) override {
@@ -51,7 +48,7 @@ class TelemetryReaderBlock final : public Block {
       if (held_.arrive(verdict, seconds_of(info.received))) publish_signals();
     }
     const double now = monotonic_s();
-    write_status(held_.age(now));
+    write_status_outputs(held_.age(now));
     held_.tick(!held_.fresh(now), tick.t);
   }
 
@@ -73,23 +70,14 @@ class TelemetryReaderBlock final : public Block {
     out<3>(counts_) = Eigen::Vector3d(static_cast<double>(m_.tick), static_cast<double>(m_.overrun_count),
                                       static_cast<double>(m_.rejected_count));
   }
-  void write_status(double age) {
-    const bool fresh = failsafe::is_fresh(age, held_.deadline_s);
-    out(valid_)[0] = fresh ? 1.0 : 0.0;
-    out(stale_)[0] = fresh ? 0.0 : 1.0;
-    out(age_)[0] = age;
-    out(rejected_)[0] = static_cast<double>(held_.rejected.total());
-  }
 
   DomainSettings settings_;
   std::string topic_;
   QosProfile qos_;
   std::string prefix_;
-  HeldSample held_;
   BlockReader<msg::SharedControlTelemetry> reader_;
   msg::SharedControlTelemetry m_{};
-  OutputPort error_, lambda_, V_, h_, epsilon_, weights_, cbf_, u_a_, u_, mode_, flags_, counts_, valid_, stale_, age_,
-      rejected_;
+  OutputPort error_, lambda_, V_, h_, epsilon_, weights_, cbf_, u_a_, u_, mode_, flags_, counts_;
 };
 
 BlockType telemetry_reader_type() {
