@@ -84,73 +84,43 @@ std::string ParamSpec::describe_expected() const {
 }
 
 namespace param {
-ParamSpec real(std::string name, double fallback, std::string unit, std::string doc) {
+namespace {
+ParamSpec make(std::string name, ParamKind kind, ParamValue fallback, std::string unit, std::string doc) {
   ParamSpec s;
   s.name = std::move(name);
-  s.kind = ParamKind::Real;
-  s.default_value = fallback;
+  s.kind = kind;
+  s.default_value = std::move(fallback);
   s.unit = std::move(unit);
   s.doc = std::move(doc);
   return s;
 }
+}  // namespace
+
+ParamSpec real(std::string name, double fallback, std::string unit, std::string doc) {
+  return make(std::move(name), ParamKind::Real, fallback, std::move(unit), std::move(doc));
+}
 ParamSpec integer(std::string name, std::int64_t fallback, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Integer;
-  s.default_value = fallback;
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Integer, fallback, "", std::move(doc));
 }
 ParamSpec boolean(std::string name, bool fallback, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Boolean;
-  s.default_value = fallback;
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Boolean, fallback, "", std::move(doc));
 }
 ParamSpec text(std::string name, std::string fallback, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Text;
-  s.default_value = std::move(fallback);
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Text, std::move(fallback), "", std::move(doc));
 }
 ParamSpec choice(std::string name, std::string fallback, std::vector<std::string> choices, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Choice;
-  s.default_value = std::move(fallback);
+  ParamSpec s = make(std::move(name), ParamKind::Choice, std::move(fallback), "", std::move(doc));
   s.choices = std::move(choices);
-  s.doc = std::move(doc);
   return s;
 }
 ParamSpec vector(std::string name, std::vector<double> fallback, std::string unit, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Vector;
-  s.default_value = std::move(fallback);
-  s.unit = std::move(unit);
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Vector, std::move(fallback), std::move(unit), std::move(doc));
 }
 ParamSpec matrix(std::string name, Eigen::MatrixXd fallback, std::string unit, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Matrix;
-  s.default_value = std::move(fallback);
-  s.unit = std::move(unit);
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Matrix, std::move(fallback), std::move(unit), std::move(doc));
 }
 ParamSpec path(std::string name, std::string fallback, std::string doc) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.kind = ParamKind::Path;
-  s.default_value = std::move(fallback);
-  s.doc = std::move(doc);
-  return s;
+  return make(std::move(name), ParamKind::Path, std::move(fallback), "", std::move(doc));
 }
 }  // namespace param
 
