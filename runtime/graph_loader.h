@@ -1,0 +1,97 @@
+#pragma once
+// The graph loader's internals, shared by its source files: graph_loader.cpp (graph files, blocks, wires,
+// includes, logs, exports), graph_loader_variants.cpp (base: and remove:), graph_loader_outputs.cpp (metrics and
+// plots) and graph_loader_overrides.cpp (-p files and --set). The interface for users is graph_spec.h.
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "runtime/graph_spec.h"
+#include "runtime/yaml_util.h"
+
+namespace trellis::loading {
+
+// A subsystem instance's exported ports.
+struct Exports {
+  std::map<std::string, std::vector<PortRef>> inputs;
+  std::map<std::string, PortRef> outputs;
+  SourceLoc loc;
+};
+
+class Loader {
+ public:
+  Loader(GraphSpec& graph, DiagnosticSink& sink) : g_(graph), sink_(sink) {}
+
+  // The graph file itself (with its base, if any), then the references to subsystem exports resolved.
+  void load_top(const YAML::Node& root, const std::string& file, const std::string& base_dir);
+
+  void apply_override(const std::string& key, const ValueSpec& value);
+  void apply_override_file(const std::string& path);
+  void apply_set(const std::string& assignment);
+
+ private:
+  std::string text_of(const YAML::Node& n, const std::string& file, const char* what) {
+    if (!n.IsDefined() || !n.IsScalar()) {
+      sink_.error(loc_of(n, file), std::string("expected ") + what + ", found " + yaml_type_name(n));
+      return {};
+    }
+    return n.Scalar();
+  }
+
+  std::optional<PortRef> ref_of(const YAML::Node& n, const std::string& file, const std::string& prefix) {
+    const std::string text = text_of(n, file, "a port reference 'block.port'");
+    if (text.empty()) return std::nullopt;
+    std::string why;
+    auto ref = parse_port_ref(text, loc_of(n, file), why);
+    if (!ref) {
+      sink_.error(loc_of(n, file), why);
+      return std::nullopt;
+    }
+    ref->block = prefix + ref->block;
+    return ref;
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& file, const std::set<std::string>& allowed,
+                  const std::string& where) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        sink_.error(loc_of(it->first, file), "unknown key '" + key + "' in " + where + " (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  void parse_unit(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+                  const std::string& prefix, bool top, Exports* exports);
+  void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
+  void erase_blocks(const std::string& name, bool keep_wires_to_name);
+  void remove_output(const YAML::Node& entry, const std::string& file);
+  std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what);
+  void parse_blocks(const YAML::Node& blocks, const std::string& file, const std::string& base_dir,
+                    const std::string& prefix);
+  void parse_include(const std::string& name, const YAML::Node& spec, const std::string& file,
+                     const std::string& base_dir, const std::string& prefix);
+  void parse_wires(const YAML::Node& wires, const std::string& file, const std::string& prefix);
+  void parse_log(const YAML::Node& log, const std::string& file, const std::string& prefix);
+  void parse_metrics(const YAML::Node& metrics, const std::string& file);
+  void parse_plots(const YAML::Node& plots, const std::string& file, const std::string& base_dir);
+  void parse_exports(const YAML::Node& root, const std::string& file, const std::string& prefix, Exports& out);
+  void parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
+                      const std::set<std::string>& allowed, const std::string& where);
+
+  void resolve_exported_refs();
+  bool resolve_output(PortRef& ref, int depth = 0);
+  void resolve_input(const PortRef& ref, std::vector<PortRef>& out, int depth = 0);
+
+  GraphSpec& g_;
+  DiagnosticSink& sink_;
+  std::vector<std::string> include_stack_;
+  std::map<std::string, Exports> instances_;  // subsystem instance name -> its exported ports
+};
+
+}  // namespace trellis::loading
