@@ -1,16 +1,13 @@
 // Turns a GraphSpec into a CompiledGraph: builds every block from its checked parameters, connects the wires,
-// infers widths and sample times, orders the blocks by direct feedthrough (naming any algebraic loop), and binds
-// each block to contiguous buffers. Each stage reports all of its problems at once, with file:line:column.
+// infers widths (graph_compiler_widths.cpp), orders the blocks by direct feedthrough, naming any algebraic loop
+// (graph_compiler_order.cpp), resolves sample times (graph_compiler_rates.cpp), and binds each block to contiguous
+// buffers. Each stage reports all of its problems at once, with file:line:column.
 
 #include <algorithm>
-#include <functional>
-#include <limits>
 #include <map>
-#include <numeric>
-#include <queue>
 #include <set>
 
-#include "runtime/compiled_graph.h"
+#include "runtime/graph_compiler.h"
 #include "runtime/param_convert.h"
 #include "runtime/text_util.h"
 #include "runtime/yaml_util.h"
@@ -53,65 +50,9 @@ int index_of_output(const Declarations& d, const std::string& name) {
   return -1;
 }
 
-struct Wire {
-  int from_block = -1, from_port = -1;
-  int to_block = -1, to_port = -1;
-  int begin = 0, end = -1;  // element slice of the source port; end resolved once widths are known
-  const WireSpec* spec = nullptr;
-};
+}  // namespace
 
-class Compiler {
- public:
-  Compiler(const GraphSpec& spec, const Registry& registry) : spec_(spec), registry_(registry) {}
-
-  std::unique_ptr<CompiledGraph> run() {
-    g_ = std::make_unique<CompiledGraph>();
-    g_->spec = spec_;
-    g_->name = spec_.name;
-    settings();
-    instantiate();
-    connect();
-    resolve_widths();
-    check_inputs();
-    sink_.throw_if_any();
-    order_blocks();
-    sink_.throw_if_any();
-    resolve_sample_times();
-    sink_.throw_if_any();
-    bind();
-    check_resolved();
-    outputs_used_by_log_and_metrics();
-    sink_.throw_if_any();
-    return std::move(g_);
-  }
-
- private:
-  void settings();
-  void instantiate();
-  void connect();
-  void resolve_widths();
-  void check_inputs();
-  void order_blocks();
-  void resolve_sample_times();
-  void bind();
-  void check_resolved();
-  void outputs_used_by_log_and_metrics();
-
-  std::optional<SampleTime> parse_sample_time(const ValueSpec& v);
-  std::optional<Rational> rational_setting(const ValueSpec& v, const char* what, bool positive);
-  int block_named(const std::string& name, const SourceLoc& loc);
-
-  const GraphSpec& spec_;
-  const Registry& registry_;
-  DiagnosticSink sink_;
-  std::unique_ptr<CompiledGraph> g_;
-  std::map<std::string, int> index_;
-  std::vector<Wire> wires_;
-  std::vector<bool> failed_;  // blocks that could not be built: their wires are not checked
-  std::optional<Rational> base_period_setting_;
-  std::optional<Rational> log_period_setting_;
-  SourceLoc base_period_loc_, log_period_loc_;
-};
+namespace compiling {
 
 std::optional<Rational> Compiler::rational_setting(const ValueSpec& v, const char* what, bool positive) {
   std::optional<Rational> r;
@@ -379,306 +320,6 @@ void Compiler::connect() {
   }
 }
 
-void Compiler::resolve_widths() {
-  // An optional input of inherited width that nothing drives is absent: 0 wide (check_inputs() reports an output
-  // that would take its width from it).
-  for (CompiledBlock& b : g_->blocks) {
-    for (std::size_t i = 0; i < b.in_width.size(); ++i)
-      if (b.in_writer[i] < 0 && b.in_width[i] < 0 && b.decl.inputs()[i].optional) b.in_width[i] = 0;
-  }
-  std::vector<bool> slice_reported(wires_.size(), false);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t i = 0; i < wires_.size(); ++i) {
-      Wire& w = wires_[i];
-      const int source_width = g_->blocks[w.from_block].out_width[w.from_port];
-      if (source_width < 0 || slice_reported[i]) continue;
-      const int end = w.end < 0 ? source_width : w.end;
-      if (w.begin >= source_width || end > source_width) {
-        sink_.error(w.spec->from.loc, "element selection '" + w.spec->from.str() + "' is outside the port, which has " +
-                                          std::to_string(source_width) + " elements");
-        slice_reported[i] = true;
-        failed_[w.to_block] = true;  // its width cannot be known: say nothing more about it
-        continue;
-      }
-      int& dst = g_->blocks[w.to_block].in_width[w.to_port];
-      if (dst < 0) {
-        dst = end - w.begin;
-        changed = true;
-      }
-    }
-    for (CompiledBlock& b : g_->blocks) {
-      for (std::size_t o = 0; o < b.out_width.size(); ++o) {
-        const int from_input = b.block ? b.decl.outputs()[o].width_of_input : -1;
-        if (b.out_width[o] < 0 && from_input >= 0 && b.in_width[from_input] > 0) {
-          b.out_width[o] = b.in_width[from_input];
-          changed = true;
-        }
-      }
-    }
-  }
-  for (std::size_t i = 0; i < wires_.size(); ++i) {
-    Wire& w = wires_[i];
-    const int source_width = g_->blocks[w.from_block].out_width[w.from_port];
-    if (slice_reported[i] || source_width < 0) continue;
-    if (w.end < 0) w.end = source_width;
-    const CompiledBlock& dst = g_->blocks[w.to_block];
-    const int carried = w.end - w.begin;
-    if (dst.in_width[w.to_port] != carried) {
-      sink_.error(w.spec->to.loc, "width mismatch: '" + w.spec->from.str() + "' carries " + std::to_string(carried) +
-                                      (carried == 1 ? " element" : " elements") + " but input '" + w.spec->to.str() +
-                                      "' of " + dst.type->name + " takes " + std::to_string(dst.in_width[w.to_port]));
-    }
-  }
-  for (std::size_t b = 0; b < g_->blocks.size(); ++b) {
-    const CompiledBlock& cb = g_->blocks[b];
-    if (failed_[b]) continue;
-    for (const auto& group : cb.decl.same_width_groups()) {
-      const InputPort first = group.front();
-      for (const InputPort p : group) {
-        if (cb.in_width[p.index] > 0 && cb.in_width[first.index] > 0 && cb.in_width[p.index] != cb.in_width[first.index])
-          sink_.error(cb.loc, "inputs '" + cb.decl.inputs()[first.index].name + "' (" + std::to_string(cb.in_width[first.index]) +
-                                  " wide) and '" + cb.decl.inputs()[p.index].name + "' (" + std::to_string(cb.in_width[p.index]) +
-                                  " wide) of block '" + cb.name + "' (" + cb.type->name + ") must have the same width");
-      }
-    }
-    for (std::size_t i = 0; i < cb.in_width.size(); ++i) {
-      if (cb.in_width[i] < 0 && cb.in_writer[i] >= 0)
-        sink_.error(cb.loc, "cannot infer the width of input '" + cb.name + "." + cb.decl.inputs()[i].name +
-                                "': it is wired in a loop of blocks whose widths follow their inputs");
-    }
-  }
-}
-
-void Compiler::check_inputs() {
-  for (std::size_t b = 0; b < g_->blocks.size(); ++b) {
-    const CompiledBlock& cb = g_->blocks[b];
-    if (failed_[b]) continue;
-    for (std::size_t i = 0; i < cb.decl.inputs().size(); ++i) {
-      const InputDecl& in = cb.decl.inputs()[i];
-      if (cb.in_writer[i] >= 0) continue;
-      if (!in.optional) {
-        sink_.error(cb.loc, "input '" + cb.name + "." + in.name + "' (" + cb.type->name + ", " +
-                                (in.width > 0 ? std::to_string(in.width) + " wide" : std::string("of any width")) +
-                                (in.doc.empty() ? "" : ": " + in.doc) + ") is not connected");
-      } else if (in.width < 0) {
-        for (const OutputDecl& o : cb.decl.outputs())
-          if (o.width_of_input == static_cast<int>(i))
-            sink_.error(cb.loc, "output '" + cb.name + "." + o.name + "' takes its width from the optional input '" +
-                                    cb.name + "." + in.name + "', which is not connected; connect it");
-      }
-    }
-  }
-}
-
-void Compiler::order_blocks() {
-  const int n = static_cast<int>(g_->blocks.size());
-  std::vector<std::vector<int>> next(n);
-  std::vector<std::vector<std::string>> via(n);  // the input each edge enters, for messages
-  for (const Wire& w : wires_) {
-    const CompiledBlock& dst = g_->blocks[w.to_block];
-    if (dst.decl.inputs()[w.to_port].feedthrough != Feedthrough::Direct) continue;
-    next[w.from_block].push_back(w.to_block);
-  }
-  for (auto& list : next) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
-
-  // Tarjan's strongly connected components: every component with a cycle is an algebraic loop.
-  std::vector<int> index(n, -1), low(n, 0), stack;
-  std::vector<bool> on_stack(n, false);
-  int counter = 0;
-  std::vector<std::vector<int>> loops;
-  std::function<void(int)> visit = [&](int v) {
-    index[v] = low[v] = counter++;
-    stack.push_back(v);
-    on_stack[v] = true;
-    for (int w : next[v]) {
-      if (index[w] < 0) {
-        visit(w);
-        low[v] = std::min(low[v], low[w]);
-      } else if (on_stack[w]) {
-        low[v] = std::min(low[v], index[w]);
-      }
-    }
-    if (low[v] == index[v]) {
-      std::vector<int> component;
-      int w = -1;
-      do {
-        w = stack.back();
-        stack.pop_back();
-        on_stack[w] = false;
-        component.push_back(w);
-      } while (w != v);
-      const bool self_loop = std::find(next[v].begin(), next[v].end(), v) != next[v].end();
-      if (component.size() > 1 || self_loop) loops.push_back(component);
-    }
-  };
-  for (int v = 0; v < n; ++v)
-    if (index[v] < 0) visit(v);
-
-  for (auto& component : loops) {
-    // Walk one cycle inside the component, starting at its first-declared block, for a readable message.
-    std::sort(component.begin(), component.end());
-    const std::set<int> members(component.begin(), component.end());
-    std::vector<int> path{component.front()};
-    std::set<int> seen{component.front()};
-    std::function<bool(int)> walk = [&](int v) {
-      for (int w : next[v]) {
-        if (!members.count(w)) continue;
-        if (w == path.front()) return true;
-        if (seen.count(w)) continue;
-        seen.insert(w);
-        path.push_back(w);
-        if (walk(w)) return true;
-        path.pop_back();
-      }
-      return false;
-    };
-    walk(component.front());
-    std::string cycle;
-    for (int v : path) cycle += g_->blocks[v].name + " -> ";
-    cycle += g_->blocks[path.front()].name;
-    sink_.error(g_->blocks[path.front()].loc,
-                "algebraic loop: " + cycle + " (each block's output depends directly on its input); break it with a "
-                "block without direct feedthrough, such as math.unit_delay or math.integrator");
-  }
-  if (!loops.empty()) return;
-
-  // Kahn's algorithm, always taking the first-declared ready block, so the order is deterministic.
-  std::vector<int> indegree(n, 0);
-  for (int v = 0; v < n; ++v)
-    for (int w : next[v]) ++indegree[w];
-  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
-  for (int v = 0; v < n; ++v)
-    if (indegree[v] == 0) ready.push(v);
-  while (!ready.empty()) {
-    const int v = ready.top();
-    ready.pop();
-    g_->order.push_back(v);
-    for (int w : next[v])
-      if (--indegree[w] == 0) ready.push(w);
-  }
-}
-
-void Compiler::resolve_sample_times() {
-  using Kind = SampleTime::Kind;
-  const int n = static_cast<int>(g_->blocks.size());
-  auto writers_of = [&](int b) {
-    std::vector<int> w;
-    for (int writer : g_->blocks[b].in_writer)
-      if (writer >= 0) w.push_back(writer);
-    return w;
-  };
-  // The base period: set in the clock, or the greatest common divisor of every explicit rate and offset.
-  std::optional<Rational> base = base_period_setting_;
-  if (!base) {
-    for (const CompiledBlock& cb : g_->blocks) {
-      if (cb.sample_time.kind != Kind::Periodic) continue;
-      Rational r = base ? gcd(*base, cb.sample_time.period) : cb.sample_time.period;
-      if (!cb.sample_time.offset.is_zero()) r = gcd(r, cb.sample_time.offset);
-      base = r;
-    }
-  }
-  const bool has_continuous = std::any_of(g_->blocks.begin(), g_->blocks.end(), [](const CompiledBlock& b) {
-    return b.sample_time.kind == Kind::Continuous;
-  });
-  // Inherited blocks that nothing drives (sources such as a step or a sine) run at the base rate, as in Simulink.
-  for (int b = 0; b < n; ++b) {
-    CompiledBlock& cb = g_->blocks[b];
-    if (cb.sample_time.kind != Kind::Inherited || !writers_of(b).empty()) continue;
-    if (!base) {
-      sink_.error(cb.loc, "block '" + cb.name + "' has no inputs and an inherited sample time, so it runs at the base "
-                          "rate, but the graph has none: set clock.base_period, or this block's 'sample_time'");
-      continue;
-    }
-    cb.sample_time = SampleTime::periodic(*base);
-  }
-  // Inherited blocks take the rate of what drives them: continuous if anything continuous drives them, else the
-  // greatest common rate of their periodic drivers, else constant. Blocks in loops of inherited blocks take the
-  // rate of the drivers that are known.
-  for (int pass = 0; pass < 2; ++pass) {
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (int b = 0; b < n; ++b) {
-        CompiledBlock& cb = g_->blocks[b];
-        if (cb.sample_time.kind != Kind::Inherited) continue;
-        bool continuous = false, unknown = false;
-        std::optional<Rational> common;
-        for (int w : writers_of(b)) {
-          const SampleTime& st = g_->blocks[w].sample_time;
-          if (st.kind == Kind::Continuous) continuous = true;
-          else if (st.kind == Kind::Inherited) unknown = true;
-          else if (st.kind == Kind::Periodic) {
-            Rational r = common ? gcd(*common, st.period) : st.period;
-            if (!st.offset.is_zero()) r = gcd(r, st.offset);
-            common = r;
-          }
-        }
-        if (continuous) cb.sample_time = SampleTime::continuous();
-        else if (unknown && pass == 0) continue;
-        else if (common) cb.sample_time = SampleTime::periodic(*common);
-        else if (!unknown) cb.sample_time = SampleTime::constant();
-        else continue;
-        changed = true;
-      }
-    }
-  }
-  std::optional<Rational> common;
-  for (int b = 0; b < n; ++b) {
-    CompiledBlock& cb = g_->blocks[b];
-    if (cb.sample_time.kind == Kind::Inherited) {
-      sink_.error(cb.loc, "cannot infer a sample time for block '" + cb.name + "' (its inputs form a loop of inherited "
-                          "sample times); set 'sample_time'");
-    } else if (cb.sample_time.kind == Kind::Constant &&
-               (cb.decl.discrete_states() > 0 || cb.decl.discrete_states_of_input() >= 0)) {
-      sink_.error(cb.loc, "block '" + cb.name + "' has discrete states but only constant inputs, so it would never "
-                          "update; set its 'sample_time'");
-    } else if (cb.sample_time.kind == Kind::Periodic) {
-      Rational r = common ? gcd(*common, cb.sample_time.period) : cb.sample_time.period;
-      if (!cb.sample_time.offset.is_zero()) r = gcd(r, cb.sample_time.offset);
-      common = r;
-    }
-  }
-  if (!base) {
-    if (common) {
-      base = *common;
-    } else {
-      sink_.error({spec_.file, 1, 1}, std::string("the graph has no periodic blocks, so clock.base_period (the major "
-                                                  "step") + (has_continuous ? " of the continuous solver" : "") +
-                                          " must be set, e.g. 'clock: {base_period: 0.01}'");
-      return;
-    }
-  }
-  g_->base_period = *base;
-  for (int b = 0; b < n; ++b) {
-    CompiledBlock& cb = g_->blocks[b];
-    if (cb.sample_time.kind != Kind::Periodic) continue;
-    const auto p = exact_quotient(cb.sample_time.period, *base);
-    const auto o = exact_quotient(cb.sample_time.offset, *base);
-    if (!p || !o) {
-      sink_.error(cb.loc, "sample time " + cb.sample_time.str() + " of block '" + cb.name +
-                              "' is not a whole multiple of clock.base_period " + base->to_string() + " s");
-      continue;
-    }
-    auto same = [&](const Rate& r) { return r.period == cb.sample_time.period && r.offset == cb.sample_time.offset; };
-    auto it = std::find_if(g_->rates.begin(), g_->rates.end(), same);
-    if (it == g_->rates.end()) {
-      g_->rates.push_back({cb.sample_time.period, cb.sample_time.offset, *p, *o});
-      it = g_->rates.end() - 1;
-    }
-    cb.rate = static_cast<int>(it - g_->rates.begin());
-  }
-  const Rational ticks = g_->duration / *base;
-  g_->final_tick = g_->runs_forever ? std::numeric_limits<std::int64_t>::max() - 1 : ticks.num / ticks.den;
-  if (log_period_setting_) {
-    const auto every = exact_quotient(*log_period_setting_, *base);
-    if (!every) sink_.error(log_period_loc_, "log.period must be a whole multiple of the base period " + base->to_string() + " s");
-    else g_->log_every_ticks = *every;
-  }
-}
-
 void Compiler::bind() {
   int total = 0, zeros = 1, nxc = 0, nxd = 0;
   for (CompiledBlock& b : g_->blocks) {
@@ -790,7 +431,7 @@ void Compiler::outputs_used_by_log_and_metrics() {
   }
 }
 
-}  // namespace
+}  // namespace compiling
 
 int CompiledGraph::find_block(const std::string& n) const {
   for (std::size_t i = 0; i < blocks.size(); ++i)
@@ -827,7 +468,7 @@ std::pair<int, int> CompiledGraph::resolve_output(const PortRef& given) const {
 }
 
 std::unique_ptr<CompiledGraph> compile_graph(const GraphSpec& spec, const Registry& registry) {
-  return Compiler(spec, registry).run();
+  return compiling::Compiler(spec, registry).run();
 }
 
 }  // namespace trellis
