@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "runtime/percentile.h"
+
 namespace trellis {
 namespace {
 
@@ -34,13 +36,8 @@ struct Summary {
 Summary summarise(std::vector<std::int64_t>& v) {
   if (v.empty()) return {};
   Summary s;
-  auto at = [&](double p) {
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + i, v.end());
-    return static_cast<double>(v[i]);
-  };
-  s.median = at(0.5);
-  s.p99 = at(0.99);
+  s.median = percentile(v, 0.5);
+  s.p99 = percentile(v, 0.99);
   s.max = static_cast<double>(*std::max_element(v.begin(), v.end()));
   return s;
 }

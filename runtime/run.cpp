@@ -6,18 +6,12 @@
 #include <fstream>
 
 #include "runtime/graph_writer.h"
+#include "runtime/percentile.h"
 #include "runtime/signal_log.h"
 #include "runtime/simulator.h"
 
 namespace trellis {
 namespace {
-
-double percentile(std::vector<std::int64_t>& values, double p) {
-  if (values.empty()) return 0.0;
-  const std::size_t index = std::min(values.size() - 1, static_cast<std::size_t>(p * (values.size() - 1) + 0.5));
-  std::nth_element(values.begin(), values.begin() + index, values.end());
-  return static_cast<double>(values[index]);
-}
 
 // Writes graph.yaml and opens the log; the caller runs the ticks.
 class RunOutputs {

@@ -20,6 +20,7 @@
 
 #include "runtime/compiled_graph.h"
 #include "runtime/metrics.h"
+#include "runtime/percentile.h"
 #include "runtime/simulator.h"
 
 namespace trellis {
@@ -52,13 +53,6 @@ class TimedBlock final : public Block {
   std::unique_ptr<Block> inner_;
   int repeat_;
 };
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-  return v[i];
-}
 
 int run(int argc, char** argv) {
   if (argc < 3) {

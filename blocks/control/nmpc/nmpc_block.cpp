@@ -22,6 +22,7 @@
 
 #include "blocks/control/nmpc/solver.h"
 #include "runtime/metrics.h"
+#include "runtime/percentile.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -77,14 +78,6 @@ nmpc::Params params_of(const Params& p) {
   q.fallback_clearance_tolerance = p.real("fallback_clearance_tolerance");
   throw_if_invalid(q);
   return q;
-}
-
-// Same rule as runtime/run.cpp for the tick times: the element at round(p (n - 1)) of the sorted values.
-double percentile(std::vector<float> values, double p) {
-  if (values.empty()) return 0.0;
-  const std::size_t index = std::min(values.size() - 1, static_cast<std::size_t>(p * (values.size() - 1) + 0.5));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(index), values.end());
-  return static_cast<double>(values[index]);
 }
 
 class NmpcBlock final : public Block {
