@@ -43,10 +43,14 @@ std::string keys_of(const std::map<std::string, PortRef>& m) {
 
 namespace loading {
 
-void Loader::load_top(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+std::string Loader::file_key(const std::string& path) {
   std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(file, ec);
-  include_stack_.push_back(ec ? file : canonical.string());
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  return ec ? path : canonical.string();
+}
+
+void Loader::load_top(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  include_stack_.push_back(file_key(file));
   if (root.IsMap() && root["base"]) load_base(root, file, base_dir);
   parse_unit(root, file, base_dir, "", /*top=*/true, nullptr);
   resolve_exported_refs();
@@ -181,9 +185,7 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
   if (rel.empty()) return;
   const SourceLoc include_loc = loc_of(spec["include"], file);
   const fs::path path = fs::path(base_dir) / rel;
-  std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(path, ec);
-  const std::string key = ec ? path.string() : canonical.string();
+  const std::string key = file_key(path.string());
   if (std::find(include_stack_.begin(), include_stack_.end(), key) != include_stack_.end()) {
     std::string chain;
     for (const auto& f : include_stack_) chain += f + " -> ";

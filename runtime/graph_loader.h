@@ -71,6 +71,8 @@ class Loader {
   void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
   void erase_blocks(const std::string& name, bool keep_wires_to_name);
   void remove_output(const YAML::Node& entry, const std::string& file);
+  // The name a file goes by in include_stack_: its canonical path, or the path as given when it has none.
+  static std::string file_key(const std::string& path);
   std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what);
   void parse_blocks(const YAML::Node& blocks, const std::string& file, const std::string& base_dir,
                     const std::string& prefix);

@@ -21,9 +21,7 @@ void Loader::load_base(const YAML::Node& root, const std::string& file, const st
   if (rel.empty()) return;
   const SourceLoc at = loc_of(root["base"], file);
   const fs::path path = fs::path(base_dir) / rel;
-  std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(path, ec);
-  const std::string key = ec ? path.string() : canonical.string();
+  const std::string key = file_key(path.string());
   if (std::find(include_stack_.begin(), include_stack_.end(), key) != include_stack_.end()) {
     sink_.error(at, "base cycle: '" + key + "' is already being loaded");
     return;
