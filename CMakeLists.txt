@@ -37,7 +37,7 @@ include_directories(${PROJECT_SOURCE_DIR})
 add_subdirectory(runtime)
 add_subdirectory(blocks)
 add_subdirectory(io)
-add_subdirectory(runtime/cli)
+add_subdirectory(apps)
 add_subdirectory(examples)
 
 if(TRELLIS_BUILD_TESTS)

@@ -1,6 +1,6 @@
 # The block library, in three layers:
 #   trellis_laws   the paper's laws and other block mathematics as pure functions (Eigen only, no runtime);
-#   trellis_nmpc   the NMPC solver (blocks/control/nmpc), also pure;
+#   trellis_nmpc   the NMPC solver (blocks/controller/nmpc), also pure;
 #   trellis_blocks the thin block wrappers (files named *_block.cpp) that register with the runtime.
 # The wrappers are an OBJECT library so that their self-registration is never dropped by the linker.
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -10,7 +10,7 @@ set(_block_sources "")
 foreach(src IN LISTS _all_sources)
   if(src MATCHES "_block\\.cpp$")
     list(APPEND _block_sources ${src})
-  elseif(src MATCHES "/control/nmpc/")
+  elseif(src MATCHES "/controller/nmpc/")
     list(APPEND _nmpc_sources ${src})
   else()
     list(APPEND _law_sources ${src})

@@ -7,7 +7,7 @@
 set -eu
 seconds=${1:-60}
 build=${2:-build}
-trellis=${TRELLIS:-$build/runtime/cli/trellis}
+trellis=${TRELLIS:-$build/apps/trellis/trellis}
 if [ ! -x "$trellis" ]; then
   echo "no trellis executable at $trellis: build it first, or set TRELLIS=/path/to/trellis" >&2
   exit 1

@@ -48,7 +48,7 @@ blocks:
   # Exp 1 is in an open field ("The orchard", decision 6): no obstacles (one empty slot) and no tree lines, so
   # min_obstacle_clearance is +inf (null in metrics.json) and row_crossings 0.
   obstacles:
-    type: sources.obstacles
+    type: world.obstacles
     params: {capacity: 1}
   clearance:
     type: monitor.obstacle_distance

@@ -24,7 +24,7 @@ blocks:
         - {t_start: 70, t_end: 80, pitch: 0, roll: 0, grip: 1}
         - {t_start: 140, t_end: 160, pitch: 0, roll: 0, grip: 1}
   obstacles:
-    type: sources.obstacles
+    type: world.obstacles
     params: {capacity: 1}      # no obstacles in Exp 1A: one empty slot
   controller:
     include: subsystems/shared_controller.yaml

@@ -25,7 +25,7 @@ blocks:
         - {t_start: 85, t_end: 100, pitch: 0, roll: 0, grip: 1}
         - {t_start: 170, t_end: 215, pitch: 0, roll: 0, grip: 1}
   obstacles:
-    type: sources.obstacles
+    type: world.obstacles
     params: {capacity: 1}      # no obstacles in Exp 1B: one empty slot
   controller:
     include: subsystems/shared_controller.yaml

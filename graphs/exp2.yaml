@@ -41,7 +41,7 @@ blocks:
         - {t_start: 157.35, t_end: 158.19, pitch: 0.429, roll: 0.247, grip: 1}
         - {t_start: 158.19, t_end: 160.75, pitch: 0.429, roll: -0.047, grip: 1}
   obstacles:                   # slots 0-2: Obs1, Obs2, Obs3 (the scene's static cones); 3: the moving obstacle
-    type: sources.obstacles
+    type: world.obstacles
     params:
       scene: orchards/lido.yaml
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn, so that

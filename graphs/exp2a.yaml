@@ -39,7 +39,7 @@ blocks:
         - {t_start: 168.52, t_end: 169.45, pitch: 0.42, roll: 0.247, grip: 1}
         - {t_start: 169.45, t_end: 171.53, pitch: 0.42, roll: -0.061, grip: 1}
   obstacles:                   # slots 0-2: Obs1, Obs2, Obs3 (the scene's static cones); 3: Moving1; 4: Moving2
-    type: sources.obstacles
+    type: world.obstacles
     params:
       scene: orchards/lido_exp2a.yaml
       # The scene's two moving obstacles, as paths that end at x = 34 m, 6.6 m beyond the far headland turn (out of

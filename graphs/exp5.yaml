@@ -1,8 +1,8 @@
 # Experiment 5 (Sec. VI-B1), re-enacted in simulation: the field test of the unscaled trajectory tracking law (6)
 # (lambda disabled) on the LIDO serpentine, with Table III's gains (k_x 0.6, k_psi 1.7; c 0.8 is unused here), time
 # scaling (Table I), no obstacles and no operator (the stick is released, so u = u_a exactly).
-# The world of the field: a bounded matched disturbance (sources.disturbance, Eq. (10)), the RTK GNSS at 10 Hz with
-# 0.02 m noise, the IMU heading at 200 Hz, and the paper's localisation node (sensors.pose_assembly, 10 Hz, no
+# The world of the field: a bounded matched disturbance (world.disturbance, Eq. (10)), the RTK GNSS at 10 Hz with
+# 0.02 m noise, the IMU heading at 200 Hz, and the paper's localisation node (estimation.pose_assembly, 10 Hz, no
 # filtering) feeding the controller. The monitors watch the true pose.
 # Disturbance: the paper's bound C_d = 0.1 (Sec. VI-B4), half in each channel (|d_x| <= 0.22 m/s,
 # |d_psi| <= 0.22 rad/s), 4 sines per channel between 0.02 and 0.5 Hz, seeded. Strong in open loop, but in closed
@@ -20,20 +20,20 @@ blocks:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
   disturbance:
-    type: sources.disturbance
+    type: world.disturbance
     params: {C_d: 0.1, surge_share: 0.5, components: 4, min_frequency: 0.02, max_frequency: 0.5}
   gnss:
     type: sensors.gnss
   imu:
     type: sensors.imu_heading
   pose:
-    type: sensors.pose_assembly
+    type: estimation.pose_assembly
   stick:
     type: hmi.stick
   operator:
     type: hmi.scripted_operator    # no operator input in Exp 5: the hand stays off the stick
   obstacles:
-    type: sources.obstacles
+    type: world.obstacles
     params: {capacity: 1}          # no obstacles in Exp 5: one empty slot
   controller:
     include: subsystems/shared_controller.yaml

@@ -20,14 +20,14 @@ blocks:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
   disturbance:
-    type: sources.disturbance
+    type: world.disturbance
     params: {C_d: 0.1, surge_share: 0.5, components: 4, min_frequency: 0.02, max_frequency: 0.5}
   gnss:
     type: sensors.gnss
   imu:
     type: sensors.imu_heading
   pose:
-    type: sensors.pose_assembly
+    type: estimation.pose_assembly
   stick:
     type: hmi.stick
   operator:
@@ -48,7 +48,7 @@ blocks:
         - {t_start: 94.63, t_end: 99.5, pitch: 0.187, roll: -0.087, grip: 1}
         - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
-    type: sources.obstacles
+    type: world.obstacles
     params:
       scene: orchards/lido.yaml
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of

@@ -9,4 +9,4 @@ build=${TRELLIS_BUILD_DIR:-$root/build}
 graph=${1:-$root/graphs/exp2a.yaml}
 shift || true
 cd "$root"
-"$build/runtime/cli/trellis" run "$graph" "$@"
+"$build/apps/trellis/trellis" run "$graph" "$@"

@@ -13,7 +13,7 @@ double position_error_norm(double x, double y, double x_d, double y_d) noexcept;
 
 // The obstacle nearest to a point, among the present slots of an obstacle vector [x, y, vx, vy, r_safe] * n
 // (a slot is present when r_safe > 0 and x, y, r_safe are finite). "Nearest" is the smallest clearance
-// d - r_safe, as for the CBF's nearest obstacle (blocks/safety/cbf.h), so with equal safe radii it is also the
+// d - r_safe, as for the CBF's nearest obstacle (blocks/controller/safety/cbf.h), so with equal safe radii it is also the
 // smallest distance and the smallest q.
 struct NearestObstacle {
   int index = -1;                                              // slot, -1 when none is present

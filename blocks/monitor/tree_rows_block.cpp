@@ -1,13 +1,13 @@
 // monitor.tree_rows: clearance from the robot's footprint to the nearest tree line of the orchard, and the
 // number of tree-line crossings of the robot's centre (the row_crossings metric). Geometry in
-// blocks/monitor/orchard_geometry.h.
+// blocks/world/scene/orchard_geometry.h.
 
 #include <cmath>
 #include <limits>
 #include <vector>
 
-#include "blocks/monitor/orchard_geometry.h"
-#include "blocks/monitor/orchard_scene.h"
+#include "blocks/world/scene/orchard_geometry.h"
+#include "blocks/world/scene/orchard_scene.h"
 #include "runtime/registry.h"
 
 namespace trellis {

@@ -2,9 +2,9 @@
 # the world in the experiment graph goes; DDS blocks take the places of the plant, the localisation, the stick and
 # the obstacle source:
 #   robot      plant.unicycle        -> dds.cmd_vel_writer   geometry_msgs/Twist on rt/cmd_vel (the Husky's base)
-#   pose       sensors.pose_assembly -> dds.pose_reader      geometry_msgs/PoseStamped on rt/pose
+#   pose       estimation.pose_assembly -> dds.pose_reader      geometry_msgs/PoseStamped on rt/pose
 #   stick      hmi.stick             -> dds.remote_stick     sensor_msgs/Joy on rt/joy in, ForceFeedbackTarget out
-#   obstacles  sources.obstacles     -> dds.obstacle_reader  trellis_msgs/ObstacleArray on rt/obstacles
+#   obstacles  world.obstacles     -> dds.obstacle_reader  trellis_msgs/ObstacleArray on rt/obstacles
 # pose, stick and obstacles keep their names and ports, so the experiment's wires to the controller stay
 # (replacement by name). The plant is removed and its writer re-added under the same name with one wire, so that
 # the experiment's logs and plots of the true pose (which the robot cannot know) go with it; the monitors that

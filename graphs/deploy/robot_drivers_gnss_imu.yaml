@@ -1,11 +1,11 @@
 # The robot with its own localisation hardware instead of a ROS 2 localisation node publishing rt/pose: the RTK
 # GNSS receiver (ArduSimple simpleRTK2B, NMEA over USB) and the IMU (Xsens MTi-630, MT binary over USB) read by
-# trellis's drivers, combined by the experiment's pose assembly (sensors.pose_assembly, the paper's "simple
+# trellis's drivers, combined by the experiment's pose assembly (estimation.pose_assembly, the paper's "simple
 # custom ROS node", Sec. IV-F) into the pose the controller reads. Built on robot_drivers_estop.yaml, so the
 # operator station's e-stop is a stop reason as well.
 #   gnss  drivers.nmea_gnss      GGA -> WGS-84 -> ECEF -> ENU at the datum -> orchard frame (X along the rows)
 #   imu   drivers.imu_heading    MTData2 quaternion -> yaw -> heading in the orchard frame
-#   pose  sensors.pose_assembly  antenna - R(psi) lever_arm, stale when either source is older than its deadline
+#   pose  estimation.pose_assembly  antenna - R(psi) lever_arm, stale when either source is older than its deadline
 # `pose` is removed and defined again (its ports differ from dds.pose_reader's), so robot.yaml's wires from it are
 # made again here: to the controller, to the monitors (rows, tracking, clearance), stop bit 0 and the telemetry;
 # keep them in step with robot.yaml. Wiring, permissions and the datum: docs/deploy.md, "Hardware drivers".
@@ -41,7 +41,7 @@ blocks:
       mounting_yaw: 0.0              # IMU x axis relative to the robot's x axis (rad)
       deadline: 0.05
   pose:
-    type: sensors.pose_assembly
+    type: estimation.pose_assembly
     params:
       lever_arm: [0.0, 0.0]          # PLACEHOLDER (exp8's value): antenna [ahead, left] of the reference point (m)
       heading_offset: 0.0            # the mounting yaw is applied by imu

@@ -19,7 +19,7 @@ blocks:
     type: reference.waypoints
     params: {u_d: 0.7}
   error:
-    type: control.tracking_error
+    type: control.body_error
   lambda:
     type: control.lambda
     params: {c: 0.8, enabled: true}

@@ -31,7 +31,7 @@ blocks:
     type: math.sum
     params: {signs: "++"}
   map:
-    type: hmi.joystick_map
+    type: shared.joystick_map
     params: {k_jx: 1.5, k_jpsi: 2.0, clamp: true}
   blend:
     type: shared.blend

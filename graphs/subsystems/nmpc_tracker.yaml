@@ -27,7 +27,7 @@ blocks:
     type: reference.waypoints_horizon
     params: {u_d: 0.7, horizon: 15, stage_period: 0.1}
   error:
-    type: control.tracking_error
+    type: control.body_error
   lambda:                      # no scaling in the NMPC: lambda = 1, V of Eq. (20) kept for the logs
     type: control.lambda
     params: {enabled: false}

@@ -43,7 +43,7 @@ if(TRELLIS_BUILD_BENCH)
 endif()
 
 # The DDS blocks (io/dds/blocks/*_block.cpp, with their shared support code): an OBJECT library so that their
-# registrations are linked; the CLI links it when it exists (runtime/cli/CMakeLists.txt). docs/deploy.md.
+# registrations are linked; the CLI links it when it exists (apps/trellis/CMakeLists.txt). docs/deploy.md.
 file(GLOB _trellis_dds_block_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 add_library(trellis_dds_blocks OBJECT ${_trellis_dds_block_sources})
 target_link_libraries(trellis_dds_blocks PUBLIC trellis_dds trellis_runtime trellis_laws PRIVATE trellis_warnings)

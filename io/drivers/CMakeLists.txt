@@ -2,7 +2,7 @@
 #   trellis_drivers        the pure parsers and converters (NMEA 0183, WGS-84 geodesy, evdev events, CAN message
 #                          maps, Xsens MT binary) and the non-blocking device helpers; no runtime, testable alone;
 #   trellis_driver_blocks  the thin driver blocks (*_block.cpp), an OBJECT library so that their registrations are
-#                          linked; the CLI links it when it exists (runtime/cli/CMakeLists.txt).
+#                          linked; the CLI links it when it exists (apps/trellis/CMakeLists.txt).
 # Linux only (evdev, SocketCAN, termios).
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
   return()

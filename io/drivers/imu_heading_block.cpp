@@ -1,7 +1,7 @@
 // drivers.imu_heading: the IMU's heading from a serial port (the Xsens MTi-630 of Sec. V in its MT binary
 // protocol, MTData2 with a quaternion or Euler angles; or any device sending NMEA $--HDT), standing in for the
 // simulated sensors.imu_heading: heading in the orchard frame, its time of validity and a valid flag, for
-// sensors.pose_assembly's heading / imu_stamp / imu_valid. Decoding in heading_decoder.h.
+// estimation.pose_assembly's heading / imu_stamp / imu_valid. Decoding in heading_decoder.h.
 
 #include <cmath>
 #include <numbers>
@@ -44,7 +44,7 @@ class ImuHeadingBlock final : public Block {
     valid_ =
         d.output("valid", 1,
                  "1 while heading is an accepted sample (held between samples; its age says how old), 0 before "
-                 "the first (sensors.pose_assembly.imu_valid)");
+                 "the first (estimation.pose_assembly.imu_valid)");
     new_sample_ = d.output("new_sample", 1, "1 on the hit that read a new accepted sample, else 0");
     stamp_ = d.output("stamp", 1,
                       "time of validity of heading: graph time of the hit that read it (s); NaN before the first");
@@ -143,7 +143,7 @@ BlockType imu_heading_type() {
       "judges the held sample by its stamp); stamp is the graph time of that hit. A read error or end of file "
       "is a lost link (reopened every reopen_interval); silence for link_timeout reads link = 0. A port missing "
       "at "
-      "start is an error of initialize(). Set sensors.pose_assembly's heading_offset to 0 when mounting_yaw is "
+      "start is an error of initialize(). Set estimation.pose_assembly's heading_offset to 0 when mounting_yaw is "
       "set here (or the other way round), not both.",
       {param::text("device", "/dev/ttyUSB0",
                    "serial port of the IMU (the Xsens USB cable is a USB-serial port), or fd:N"),

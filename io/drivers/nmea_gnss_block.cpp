@@ -1,7 +1,7 @@
 // drivers.nmea_gnss: an NMEA 0183 GNSS receiver on a serial port (the ArduSimple simpleRTK2B, u-blox ZED-F9P, of
 // Sec. V; any receiver that sends GGA), standing in for the simulated sensors.gnss: the antenna position in the
 // orchard frame (WGS-84 -> ECEF -> ENU at the datum -> rows), its time of validity and a valid flag, for
-// sensors.pose_assembly's gnss_position / gnss_stamp / gnss_valid. The parsing and gating live in
+// estimation.pose_assembly's gnss_position / gnss_stamp / gnss_valid. The parsing and gating live in
 // gnss_receiver.h, the geodesy in geodesy.h; this block reads the port without blocking.
 
 #include <cmath>
@@ -59,7 +59,7 @@ class NmeaGnssBlock final : public Block {
                       "time of validity of position: graph time when its GGA was read (s); NaN before the first");
     valid_ = d.output("valid", 1,
                       "1 while position is an accepted fix (held between fixes; its age says how old), 0 before "
-                      "the first (sensors.pose_assembly.gnss_valid)");
+                      "the first (estimation.pose_assembly.gnss_valid)");
     new_fix_ = d.output("new_fix", 1, "1 on the hit that read a new accepted fix, else 0");
     quality_ = d.output("quality", 1,
                         "fix quality of the last GGA read (0 none, 1 single, 2 DGPS, 4 RTK fixed, 5 RTK float)");
@@ -190,7 +190,7 @@ BlockType nmea_gnss_type() {
       "from true north), Y to the left, Z up. An accepted fix sets position, height, stamp (graph time of the "
       "hit that read it) and new_fix = 1 for that hit; between fixes they hold, and valid stays 1 (the position "
       "is a fix; a consumer slower than this block, such as the 10 Hz pose assembly, would miss a one-hit flag), "
-      "so the outputs wire straight into sensors.pose_assembly (gnss_position, gnss_stamp, gnss_valid), which "
+      "so the outputs wire straight into estimation.pose_assembly (gnss_position, gnss_stamp, gnss_valid), which "
       "takes the held fix again at each of its hits and judges it by its stamp. age = t - stamp; stale when "
       "age > deadline. RMC (status A) and VTG (mode not N) give speed and course over ground, HDT a dual-antenna "
       "heading (bearings become orchard-frame headings). A read error or end of file (an unplugged USB "

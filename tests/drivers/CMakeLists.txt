@@ -6,7 +6,7 @@ if(NOT TARGET trellis_driver_blocks)
 endif()
 
 trellis_test(drivers_parser_tests
-  SOURCES test_nmea.cpp test_geodesy.cpp test_gnss_receiver.cpp test_evdev.cpp test_can_map.cpp test_xsens.cpp
+  SOURCES nmea_test.cpp geodesy_test.cpp gnss_receiver_test.cpp evdev_test.cpp can_map_test.cpp xsens_test.cpp
   LIBS trellis_drivers
   LABELS drivers)
 
@@ -15,11 +15,11 @@ if(TARGET trellis_dds_blocks)
   list(APPEND _driver_graph_libs trellis_dds_blocks)
 endif()
 trellis_test(drivers_block_tests
-  SOURCES test_driver_blocks.cpp test_driver_graphs.cpp
+  SOURCES driver_blocks_test.cpp driver_graphs_test.cpp
   LIBS ${_driver_graph_libs}
   LABELS drivers)
 
 # Counts allocations (it interposes the C allocator), so it is a binary of its own.
-trellis_test(drivers_allocation_tests SOURCES test_driver_allocations.cpp LIBS trellis_driver_blocks trellis_runtime
+trellis_test(drivers_allocation_tests SOURCES driver_allocations_test.cpp LIBS trellis_driver_blocks trellis_runtime
   trellis_allocation_counter
   LABELS drivers)

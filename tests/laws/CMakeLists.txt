@@ -2,16 +2,16 @@
 # `ctest -R laws` selects them; they also carry the label "laws" (`ctest -L laws`).
 trellis_test(laws_tests
   SOURCES
-    test_angles.cpp
-    test_params.cpp
-    test_tracking.cpp
-    test_lambda.cpp
-    test_cbf.cpp
-    test_joystick_blend.cpp
-    test_stick_model.cpp
-    test_time_scaling.cpp
-    test_reference.cpp
-    test_waypoint_csv.cpp
-    test_closed_loop.cpp
+    angles_test.cpp
+    params_test.cpp
+    tracking_test.cpp
+    lambda_test.cpp
+    cbf_test.cpp
+    joystick_blend_test.cpp
+    stick_model_test.cpp
+    time_scaling_test.cpp
+    reference_test.cpp
+    waypoint_csv_test.cpp
+    closed_loop_test.cpp
   LIBS trellis_laws
   LABELS laws)

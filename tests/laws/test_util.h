@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "blocks/common/types.h"
+#include "blocks/library/types.h"
 
 namespace trellis::laws::testing {
 

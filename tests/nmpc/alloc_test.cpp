@@ -14,7 +14,7 @@
 #include <limits>
 #include <new>
 
-#include "blocks/control/nmpc/solver.h"
+#include "blocks/controller/nmpc/solver.h"
 #include "runtime/compiled_graph.h"
 #include "runtime/metrics.h"
 #include "runtime/simulator.h"

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/control/nmpc/solver.h"
+#include "blocks/controller/nmpc/solver.h"
 #include "tests/nmpc/sim.h"
 
 using namespace trellis::nmpc;

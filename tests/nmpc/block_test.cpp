@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/reference/waypoint_reference.h"
+#include "blocks/controller/reference/waypoint_reference.h"
 #include "runtime/block_harness.h"
 #include "runtime/diagnostics.h"
 #include "runtime/metrics.h"

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "blocks/control/nmpc/solver.h"
+#include "blocks/controller/nmpc/solver.h"
 #include "tests/nmpc/sim.h"
 
 namespace trellis::nmpc {

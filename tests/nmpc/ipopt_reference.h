@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "blocks/control/nmpc/params.h"
-#include "blocks/control/nmpc/problem.h"
+#include "blocks/controller/nmpc/params.h"
+#include "blocks/controller/nmpc/problem.h"
 
 namespace trellis::nmpc::testing {
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "blocks/control/nmpc/model.h"
-#include "blocks/control/nmpc/ocp.h"
+#include "blocks/controller/nmpc/model.h"
+#include "blocks/controller/nmpc/ocp.h"
 #include "tests/nmpc/reference.h"
 
 namespace trellis::nmpc {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "blocks/control/nmpc/solver.h"
+#include "blocks/controller/nmpc/solver.h"
 #include "tests/nmpc/ipopt_reference.h"
 #include "tests/nmpc/reference.h"
 #include "tests/nmpc/sim.h"

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "blocks/control/nmpc/qp.h"
-#include "blocks/control/nmpc/solver.h"
+#include "blocks/controller/nmpc/qp.h"
+#include "blocks/controller/nmpc/solver.h"
 #include "tests/nmpc/ipopt_reference.h"
 #include "tests/nmpc/sim.h"
 

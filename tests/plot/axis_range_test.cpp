@@ -14,7 +14,7 @@ Panel panel_with(std::vector<double> x, std::vector<double> y) {
   return panel;
 }
 
-TEST(plotAxisRange, AutoLimitsAddTheMarginOnEachSide) {
+TEST(PlotAxisRange, AutoLimitsAddTheMarginOnEachSide) {
   const Panel panel = panel_with({0, 10}, {-1, 3});
   const AxisLimits limits = panel_limits(panel, 400, 200, "test");
   EXPECT_DOUBLE_EQ(limits.x.first, -0.5);
@@ -23,7 +23,7 @@ TEST(plotAxisRange, AutoLimitsAddTheMarginOnEachSide) {
   EXPECT_DOUBLE_EQ(limits.y.second, 3.2);
 }
 
-TEST(plotAxisRange, NonFinitePointsDoNotCount) {
+TEST(PlotAxisRange, NonFinitePointsDoNotCount) {
   const Panel panel = panel_with({0, NAN, 5, INFINITY, 10}, {0, 100, 1, 200, 2});
   Panel tight = panel;
   tight.xmargin = tight.ymargin = 0;
@@ -32,7 +32,7 @@ TEST(plotAxisRange, NonFinitePointsDoNotCount) {
   EXPECT_EQ(limits.y, (Limits{0, 2}));
 }
 
-TEST(plotAxisRange, ConstantAndEmptyDataGetAUsableRange) {
+TEST(PlotAxisRange, ConstantAndEmptyDataGetAUsableRange) {
   EXPECT_EQ(auto_limits(Bounds{5, 5}, 0.05), (Limits{4.5, 5.5}));
   EXPECT_EQ(auto_limits(Bounds{0, 0}, 0.05), (Limits{-1, 1}));
   EXPECT_EQ(auto_limits(Bounds{}, 0.05), (Limits{0, 1}));
@@ -40,14 +40,14 @@ TEST(plotAxisRange, ConstantAndEmptyDataGetAUsableRange) {
   EXPECT_LT(nearly_constant.first, 1e6 - 1);  // widened: 1e-7 on 1e6 is below what ticks can label
 }
 
-TEST(plotAxisRange, HugeValuesStayFinite) {
+TEST(PlotAxisRange, HugeValuesStayFinite) {
   const Limits limits = auto_limits(Bounds{-1.7e308, 1.7e308}, 0.05);
   EXPECT_TRUE(std::isfinite(limits.first));
   EXPECT_TRUE(std::isfinite(limits.second));
   EXPECT_TRUE(std::isfinite(limits.second - limits.first));
 }
 
-TEST(plotAxisRange, CirclesSegmentsAndBandsCount) {
+TEST(PlotAxisRange, CirclesSegmentsAndBandsCount) {
   Panel panel;
   panel.circles.push_back({10, 20, 2, {}, true, ""});
   panel.segments.push_back({-5, 0, -4, 1});
@@ -59,7 +59,7 @@ TEST(plotAxisRange, CirclesSegmentsAndBandsCount) {
   EXPECT_EQ(bounds.y.high, 22);
 }
 
-TEST(plotAxisRange, EqualAspectWidensTheZoomedInAxis) {
+TEST(PlotAxisRange, EqualAspectWidensTheZoomedInAxis) {
   Panel panel;
   panel.equal_aspect = true;
   panel.xlim = Limits{0, 10};
@@ -71,7 +71,7 @@ TEST(plotAxisRange, EqualAspectWidensTheZoomedInAxis) {
   EXPECT_DOUBLE_EQ((limits.x.second - limits.x.first) / 600, (limits.y.second - limits.y.first) / 300);
 }
 
-TEST(plotAxisRange, BadExplicitLimitsNameThePanel) {
+TEST(PlotAxisRange, BadExplicitLimitsNameThePanel) {
   Panel panel;
   for (const Limits& bad : {Limits{1, 1}, Limits{2, 1}, Limits{0, NAN}, Limits{-INFINITY, 0}, Limits{0, 1e301}}) {
     panel.ylim = bad;
@@ -85,7 +85,7 @@ TEST(plotAxisRange, BadExplicitLimitsNameThePanel) {
   }
 }
 
-TEST(plotAxisRange, BadMarginsAreRejected) {
+TEST(PlotAxisRange, BadMarginsAreRejected) {
   Panel panel;
   panel.xmargin = -0.1;
   EXPECT_THROW(panel_limits(panel, 100, 100, "p"), std::invalid_argument);

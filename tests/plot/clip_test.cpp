@@ -9,7 +9,7 @@ namespace {
 
 const Window kUnit{0, 1, 0, 1};
 
-TEST(plotClip, InsideSegmentsAreReturnedBitForBit) {
+TEST(PlotClip, InsideSegmentsAreReturnedBitForBit) {
   const Point a{0.1, 0.2}, b{0.7, 0.9};
   const auto clipped = clip_segment(a, b, kUnit);
   ASSERT_TRUE(clipped);
@@ -17,7 +17,7 @@ TEST(plotClip, InsideSegmentsAreReturnedBitForBit) {
   EXPECT_EQ(clipped->second, b);
 }
 
-TEST(plotClip, CrossingSegmentsAreCutAtTheEdges) {
+TEST(PlotClip, CrossingSegmentsAreCutAtTheEdges) {
   const auto clipped = clip_segment({-1, 0.5}, {2, 0.5}, kUnit);
   ASSERT_TRUE(clipped);
   EXPECT_DOUBLE_EQ(clipped->first.x, 0);
@@ -25,13 +25,13 @@ TEST(plotClip, CrossingSegmentsAreCutAtTheEdges) {
   EXPECT_DOUBLE_EQ(clipped->first.y, 0.5);
 }
 
-TEST(plotClip, MissingSegmentsGiveNothing) {
+TEST(PlotClip, MissingSegmentsGiveNothing) {
   EXPECT_FALSE(clip_segment({-1, 2}, {2, 2}, kUnit));
   EXPECT_FALSE(clip_segment({-1, 0.5}, {-0.5, 3}, kUnit));
   EXPECT_FALSE(clip_segment({2, 0}, {0, -2}, kUnit));  // passes the corner outside
 }
 
-TEST(plotClip, HugeCoordinatesClipToFinitePointsInTheWindow) {
+TEST(PlotClip, HugeCoordinatesClipToFinitePointsInTheWindow) {
   const auto clipped = clip_segment({-1.7e308, 0.5}, {1.7e308, 0.5}, kUnit);
   ASSERT_TRUE(clipped);
   for (Point p : {clipped->first, clipped->second}) {

@@ -19,7 +19,7 @@ PanelGeometry geometry(int width, Limits xlim, Limits ylim = {0, 1}) {
   return g;
 }
 
-TEST(plotDecimate, NonFinitePointsSplitRuns) {
+TEST(PlotDecimate, NonFinitePointsSplitRuns) {
   const std::vector<double> x{0, 1, 2, 3, 4, 5, 6};
   const std::vector<double> y{0, 1, NAN, 3, INFINITY, -INFINITY, 6};
   const auto runs = finite_runs(x, y);
@@ -31,7 +31,7 @@ TEST(plotDecimate, NonFinitePointsSplitRuns) {
   EXPECT_TRUE(finite_runs({}, {}).empty());
 }
 
-TEST(plotDecimate, ColumnsKeepFirstLowestHighestAndLastInOrder) {
+TEST(PlotDecimate, ColumnsKeepFirstLowestHighestAndLastInOrder) {
   // 100 points in 10 columns (x from 0 to 9.9 over 0..10): column 3 holds a spike up and one down.
   std::vector<Point> run;
   for (int i = 0; i < 100; ++i) run.push_back({i * 0.1, 0.5});
@@ -46,7 +46,7 @@ TEST(plotDecimate, ColumnsKeepFirstLowestHighestAndLastInOrder) {
   EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end(), [](Point a, Point b) { return a.x < b.x; }));
 }
 
-TEST(plotDecimate, PointsOutsideTheAreaKeepTheirEntryAndExit) {
+TEST(PlotDecimate, PointsOutsideTheAreaKeepTheirEntryAndExit) {
   // Zoomed in on 4..6: points left and right collapse into two extra columns that still keep their last and
   // first points, so the line crosses the plot edges at the right height.
   std::vector<Point> run;
@@ -57,12 +57,12 @@ TEST(plotDecimate, PointsOutsideTheAreaKeepTheirEntryAndExit) {
   EXPECT_NE(std::find(kept.begin(), kept.end(), run[600]), kept.end());  // first point at or right of 6
 }
 
-TEST(plotDecimate, ShortRunsAreUntouched) {
+TEST(PlotDecimate, ShortRunsAreUntouched) {
   const std::vector<Point> run{{0, 0}, {1, 5}, {2, -5}};
   EXPECT_EQ(decimate_for_display(run, geometry(100, {0, 2})), run);
 }
 
-TEST(plotDecimate, TimeSeriesUseColumnsAndPathsUseDistance) {
+TEST(PlotDecimate, TimeSeriesUseColumnsAndPathsUseDistance) {
   std::vector<Point> series;
   for (int i = 0; i < 30000; ++i) series.push_back({i * 1e-3, std::sin(i * 1e-3)});
   EXPECT_LE(decimate_for_display(series, geometry(300, {0, 30})).size(), 4u * 300u + 8u);
@@ -78,7 +78,7 @@ TEST(plotDecimate, TimeSeriesUseColumnsAndPathsUseDistance) {
   EXPECT_EQ(thinned.back(), circle.back());
 }
 
-TEST(plotDecimate, ThinningKeepsFarAwayPoints) {
+TEST(PlotDecimate, ThinningKeepsFarAwayPoints) {
   const std::vector<Point> run{{0.5, 0.5}, {0.5000001, 0.5}, {1e300, 1e300}, {0.5, 0.5}};
   const auto kept = thin_by_distance(run, geometry(100, {0, 1}), 0.25);
   EXPECT_EQ(kept, (std::vector<Point>{{0.5, 0.5}, {1e300, 1e300}, {0.5, 0.5}}));

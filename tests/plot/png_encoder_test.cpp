@@ -48,7 +48,7 @@ Image decode_with_libpng(const std::vector<std::uint8_t>& png) {
   return image;
 }
 
-TEST(plotPngEncoder, SignatureHeaderAndChunkCrcs) {
+TEST(PlotPngEncoder, SignatureHeaderAndChunkCrcs) {
   const std::vector<std::uint8_t> png = encode_png(pattern_image(7, 5));
   const std::vector<std::uint8_t> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   ASSERT_GE(png.size(), signature.size());
@@ -73,7 +73,7 @@ TEST(plotPngEncoder, SignatureHeaderAndChunkCrcs) {
   EXPECT_EQ(header[12], 0);                   // no interlace
 }
 
-TEST(plotPngEncoder, LibpngDecodesTheSamePixels) {
+TEST(PlotPngEncoder, LibpngDecodesTheSamePixels) {
   const Image image = pattern_image(33, 17);
   const Image decoded = decode_with_libpng(encode_png(image));
   EXPECT_EQ(decoded.width, image.width);
@@ -81,29 +81,29 @@ TEST(plotPngEncoder, LibpngDecodesTheSamePixels) {
   EXPECT_EQ(decoded.rgba, image.rgba);
 }
 
-TEST(plotPngEncoder, InflateAndUnfilterGiveTheSamePixels) {
+TEST(PlotPngEncoder, InflateAndUnfilterGiveTheSamePixels) {
   const Image image = pattern_image(64, 9);
   EXPECT_EQ(decode_png(encode_png(image)).rgba, image.rgba);
 }
 
-TEST(plotPngEncoder, ReaderNoticesACorruptedByte) {
+TEST(PlotPngEncoder, ReaderNoticesACorruptedByte) {
   std::vector<std::uint8_t> png = encode_png(pattern_image(4, 4));
   png[png.size() - 20] ^= 0x40;  // inside the IDAT data
   EXPECT_THROW(decode_png(png), std::runtime_error);
 }
 
-TEST(plotPngEncoder, SameImageSameBytes) {
+TEST(PlotPngEncoder, SameImageSameBytes) {
   EXPECT_EQ(encode_png(pattern_image(20, 20)), encode_png(pattern_image(20, 20)));
 }
 
-TEST(plotPngEncoder, RejectsEmptyOrInconsistentImages) {
+TEST(PlotPngEncoder, RejectsEmptyOrInconsistentImages) {
   EXPECT_THROW(encode_png(Image{}), std::invalid_argument);
   Image short_buffer(4, 4);
   short_buffer.rgba.pop_back();
   EXPECT_THROW(encode_png(short_buffer), std::invalid_argument);
 }
 
-TEST(plotPngEncoder, WriteFailureNamesThePath) {
+TEST(PlotPngEncoder, WriteFailureNamesThePath) {
   const std::string path = "/nonexistent-trellis-dir/figure.png";
   try {
     write_png_file(pattern_image(2, 2), path);
@@ -113,7 +113,7 @@ TEST(plotPngEncoder, WriteFailureNamesThePath) {
   }
 }
 
-TEST(plotPngEncoder, WritesTheEncodedBytes) {
+TEST(PlotPngEncoder, WritesTheEncodedBytes) {
   const std::string path = (std::filesystem::path(::testing::TempDir()) / "trellis_plot_encoder.png").string();
   const Image image = pattern_image(5, 3);
   write_png_file(image, path);

@@ -52,7 +52,7 @@ Panel line_panel(std::vector<double> x, std::vector<double> y, Color color, Limi
   return panel;
 }
 
-TEST(plotRender, HorizontalRedLineAtZeroLightsItsRowInsideTheAxes) {
+TEST(PlotRender, HorizontalRedLineAtZeroLightsItsRowInsideTheAxes) {
   Figure figure;
   figure.width_px = 500;
   figure.panels.push_back(line_panel({0, 10}, {0, 0}, kRed, {0, 10}, {-1, 1}));
@@ -69,7 +69,7 @@ TEST(plotRender, HorizontalRedLineAtZeroLightsItsRowInsideTheAxes) {
   for (int x = 0; x < g.x - 1; ++x) EXPECT_FALSE(is_colour(out.image, x, row, kRed)) << "red left of the axes";
 }
 
-TEST(plotRender, LargerYIsHigherAndLargerXIsFurtherRight) {
+TEST(PlotRender, LargerYIsHigherAndLargerXIsFurtherRight) {
   // Expected positions from the plot area alone, not from PanelGeometry's mapping, so a flipped axis shows.
   Figure figure;
   figure.width_px = 500;
@@ -84,7 +84,7 @@ TEST(plotRender, LargerYIsHigherAndLargerXIsFurtherRight) {
   EXPECT_TRUE(is_colour(out.image, blue_column, g.y + g.height / 2, kBlue, 10));
 }
 
-TEST(plotRender, EqualAspectGivesEqualPixelsPerUnit) {
+TEST(PlotRender, EqualAspectGivesEqualPixelsPerUnit) {
   Figure figure;
   figure.width_px = 900;
   Panel panel;
@@ -114,7 +114,7 @@ TEST(plotRender, EqualAspectGivesEqualPixelsPerUnit) {
   EXPECT_NEAR(max_x - min_x + 1, 2 * x_per_unit, 2);
 }
 
-TEST(plotRender, NonFinitePointsLeaveAGapBetweenThePieces) {
+TEST(PlotRender, NonFinitePointsLeaveAGapBetweenThePieces) {
   Figure figure;
   figure.width_px = 600;
   figure.panels.push_back(line_panel({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10},
@@ -130,7 +130,7 @@ TEST(plotRender, NonFinitePointsLeaveAGapBetweenThePieces) {
   }
 }
 
-TEST(plotRender, EmptyThingsRender) {
+TEST(PlotRender, EmptyThingsRender) {
   Figure figure;
   figure.title = "nothing to see";
   figure.panels.emplace_back();  // no data at all
@@ -149,7 +149,7 @@ TEST(plotRender, EmptyThingsRender) {
   EXPECT_GT(out.image.height, 0);
 }
 
-TEST(plotRender, SameFigureSameBytesAndTheFileIsTheRendering) {
+TEST(PlotRender, SameFigureSameBytesAndTheFileIsTheRendering) {
   Figure figure;
   figure.title = "determinism";
   Panel panel;
@@ -177,7 +177,7 @@ TEST(plotRender, SameFigureSameBytesAndTheFileIsTheRendering) {
   std::filesystem::remove(temp_path("second"));
 }
 
-TEST(plotRender, MissingFontNamesThePathAndThePackage) {
+TEST(PlotRender, MissingFontNamesThePathAndThePackage) {
   Figure figure;
   figure.font_path = "/nonexistent/DejaVuSans.ttf";
   try {
@@ -190,7 +190,7 @@ TEST(plotRender, MissingFontNamesThePathAndThePackage) {
   }
 }
 
-TEST(plotRender, InconsistentSeriesNameThePanelAndTheSeries) {
+TEST(PlotRender, InconsistentSeriesNameThePanelAndTheSeries) {
   Figure figure;
   Panel panel;
   panel.title = "speed";
@@ -208,7 +208,7 @@ TEST(plotRender, InconsistentSeriesNameThePanelAndTheSeries) {
   EXPECT_THROW(render(figure), std::invalid_argument);
 }
 
-TEST(plotRender, UnwriteablePathIsNamed) {
+TEST(PlotRender, UnwriteablePathIsNamed) {
   Figure figure;
   try {
     write_png(figure, "/nonexistent-trellis-dir/out.png");
@@ -218,7 +218,7 @@ TEST(plotRender, UnwriteablePathIsNamed) {
   }
 }
 
-TEST(plotRender, HugeValuesRenderAndStillClipCorrectly) {
+TEST(PlotRender, HugeValuesRenderAndStillClipCorrectly) {
   Figure figure;
   figure.width_px = 500;
   Panel wild;  // auto-ranged over values near the largest double
@@ -235,7 +235,7 @@ TEST(plotRender, HugeValuesRenderAndStillClipCorrectly) {
   for (int x = g.x + 2; x < g.x + g.width - 2; ++x) EXPECT_TRUE(is_colour(out.image, x, row_of(g, 0.5), kRed, 10));
 }
 
-TEST(plotRender, LongSeriesKeepPeaksWhenDecimated) {
+TEST(PlotRender, LongSeriesKeepPeaksWhenDecimated) {
   Figure figure;
   figure.width_px = 1200;
   for (int p = 0; p < 6; ++p) {
@@ -262,7 +262,7 @@ TEST(plotRender, LongSeriesKeepPeaksWhenDecimated) {
   }
 }
 
-TEST(plotRender, BandsShadeTheirIntervalOnly) {
+TEST(PlotRender, BandsShadeTheirIntervalOnly) {
   Figure figure;
   figure.width_px = 600;
   Panel panel;
@@ -284,7 +284,7 @@ TEST(plotRender, BandsShadeTheirIntervalOnly) {
   EXPECT_GT(open_band[2], open_band[0] + 40);
 }
 
-TEST(plotRender, DashedLinesHaveGapsAndSolidLinesDoNot) {
+TEST(PlotRender, DashedLinesHaveGapsAndSolidLinesDoNot) {
   Figure figure;
   figure.width_px = 600;
   Panel panel = line_panel({0, 10}, {0.3, 0.3}, kRed, {0, 10}, {0, 1});
@@ -304,7 +304,7 @@ TEST(plotRender, DashedLinesHaveGapsAndSolidLinesDoNot) {
   EXPECT_GT(dashed_lit, g.width / 3);
 }
 
-TEST(plotRender, MarkersLightTheirPointsOnly) {
+TEST(PlotRender, MarkersLightTheirPointsOnly) {
   Figure figure;
   figure.width_px = 600;
   Panel panel = line_panel({}, {}, kRed, {0, 10}, {0, 1});
@@ -317,7 +317,7 @@ TEST(plotRender, MarkersLightTheirPointsOnly) {
   EXPECT_FALSE(is_colour(out.image, column_of(g, 5), row_of(g, 0.5), kRed));
 }
 
-TEST(plotRender, LegendMovesAwayFromTheData) {
+TEST(PlotRender, LegendMovesAwayFromTheData) {
   Figure figure;
   figure.width_px = 600;
   Panel panel;
@@ -343,7 +343,7 @@ TEST(plotRender, LegendMovesAwayFromTheData) {
   EXPECT_GT(border_pixels, 100);
 }
 
-TEST(plotRender, PanelHeightOverrideAndTextInk) {
+TEST(PlotRender, PanelHeightOverrideAndTextInk) {
   Figure figure;
   figure.width_px = 600;
   figure.title = "Trajectory";

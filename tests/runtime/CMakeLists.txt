@@ -1,12 +1,12 @@
 trellis_test(runtime_tests
-  SOURCES test_rational.cpp test_bad_graphs.cpp test_graph_loading.cpp test_scheduler.cpp test_basic_blocks.cpp
-          test_support_blocks.cpp test_realtime_executor.cpp
+  SOURCES rational_test.cpp bad_graphs_test.cpp graph_loading_test.cpp scheduler_test.cpp basic_blocks_test.cpp
+          support_blocks_test.cpp realtime_executor_test.cpp
   LIBS trellis_runtime trellis_blocks)
 
 # Counts allocations (it interposes the C allocator), so it is a binary of its own.
-trellis_test(runtime_allocation_tests SOURCES test_allocations.cpp LIBS trellis_runtime trellis_blocks trellis_allocation_counter)
+trellis_test(runtime_allocation_tests SOURCES allocations_test.cpp LIBS trellis_runtime trellis_blocks trellis_allocation_counter)
 
-trellis_test(cli_tests SOURCES test_cli.cpp LIBS trellis_runtime)
+trellis_test(cli_tests SOURCES cli_test.cpp LIBS trellis_runtime)
 target_compile_definitions(cli_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(cli_tests trellis)
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "blocks/failsafe/failsafe.h"
+#include "blocks/controller/failsafe/failsafe.h"
 #include "io/dds/blocks/support.h"
 #include "runtime/metrics.h"
 

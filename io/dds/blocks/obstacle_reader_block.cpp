@@ -1,5 +1,5 @@
 // dds.obstacle_reader: obstacles from perception (trellis_msgs/ObstacleArray on rt/obstacles), standing in for the
-// simulated sources.obstacles named `obstacles`: the same output, 5 per slot [x, y, vx, vy, r_safe] for a fixed
+// simulated world.obstacles named `obstacles`: the same output, 5 per slot [x, y, vx, vy, r_safe] for a fixed
 // capacity, unused slots absent (r_safe = 0). r_safe = radius + margin (the message carries the obstacle's own
 // radius). A message with a non-finite or out-of-range obstacle, or with more obstacles than the capacity, is
 // rejected whole and counted; the last valid list is held (or cleared, by choice) and ages until stale.
@@ -118,7 +118,7 @@ BlockType obstacle_reader_type() {
   params.push_back(param::real("max_radius", 50.0, "m", "radius beyond this (or negative) is out of range")
                        .in(Interval::above(0)));
   return {"dds.obstacle_reader",
-          "Obstacles over DDS (ObstacleArray on rt/obstacles) as sources.obstacles' [x, y, vx, vy, r_safe] slots.",
+          "Obstacles over DDS (ObstacleArray on rt/obstacles) as world.obstacles' [x, y, vx, vy, r_safe] slots.",
           "Each hit takes the newest list without blocking. The first `capacity` slots take the message's obstacles "
           "in order, r_safe = radius + margin; the others are absent. A message is rejected whole (counted, the "
           "last list held) if it has more obstacles than the capacity (malformed), any non-finite field, a "

@@ -1,5 +1,5 @@
 // dds.pose_reader: the robot's pose from localisation (geometry_msgs/PoseStamped on rt/pose, or nav_msgs/Odometry),
-// standing in for the simulated sensors.pose_assembly block named `pose`: same outputs pose [x, y, psi] and stale.
+// standing in for the simulated estimation.pose_assembly block named `pose`: same outputs pose [x, y, psi] and stale.
 // Yaw from the quaternion. Non-finite, out-of-range and malformed messages are rejected and counted; the last
 // valid pose is held and ages until its deadline makes it stale.
 

@@ -22,7 +22,7 @@ class PoseWriterBlock final : public Block {
         child_frame_id_(p.text("child_frame_id")),
         prefix_(metric_prefix(topic_)) {
     pose_ = d.input("pose", 3, "[x (m), y (m), psi (rad)]");
-    stale_ = d.optional_input("stale", 1, "publish only while zero (e.g. pose.stale of sensors.pose_assembly); "
+    stale_ = d.optional_input("stale", 1, "publish only while zero (e.g. pose.stale of estimation.pose_assembly); "
                                              "unconnected: always");
     sent_ = d.output("sent", 1, "1 when this hit published");
   }

@@ -15,7 +15,7 @@ blocks:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
   disturbance:
-    type: sources.disturbance
+    type: world.disturbance
     params: {C_d: 0.01}
   gnss:
     type: sensors.gnss
@@ -23,7 +23,7 @@ blocks:
   imu:
     type: sensors.imu_heading
   pose:
-    type: sensors.pose_assembly
+    type: estimation.pose_assembly
     params: {lever_arm: [0.2, 0.0]}
   stick:
     type: hmi.stick
@@ -33,7 +33,7 @@ blocks:
       timeline:
         - {t_start: 6, t_end: 10, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop
   obstacles:
-    type: sources.obstacles
+    type: world.obstacles
     params: {static: [[12, 8.1, 0.6], [20, 8.1, 0.6]], capacity: 4}   # in the fourth aisle, two slots empty
   tracking:                      # the experiment graphs' monitors (graphs/exp1a.yaml), on the true pose
     type: monitor.tracking_error

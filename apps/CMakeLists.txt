@@ -1,0 +1,2 @@
+# The command-line programs, above runtime/, blocks/ and io/.
+add_subdirectory(trellis)

@@ -1,0 +1,36 @@
+#pragma once
+// The CLI's commands; each returns the process exit status.
+
+#include <string>
+#include <vector>
+
+#include "runtime/graph_spec.h"
+
+namespace trellis::cli {
+
+inline constexpr int kOk = 0;
+inline constexpr int kUsage = 1;
+inline constexpr int kInvalidGraph = 2;
+inline constexpr int kRunFailed = 3;
+
+struct Options {
+  std::vector<std::string> positional;
+  std::string output;
+  LoadOptions load;
+  bool plots = true;
+  bool quiet = false;
+  // deploy
+  double duration_s = -1.0;
+  int rt_priority = 0;
+  int cpu = -1;
+  bool lock_memory = false;
+};
+
+int run_command(const Options& options);
+int check_command(const Options& options);
+int blocks_command(const Options& options);
+int draw_command(const Options& options);
+int deploy_command(const Options& options);
+int launch_command(const Options& options);  // apps/trellis/launch.cpp
+
+}  // namespace trellis::cli

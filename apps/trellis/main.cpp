@@ -1,0 +1,97 @@
+// The trellis command line: run, check, blocks, draw.
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/trellis/commands.h"
+
+namespace {
+
+void usage(std::FILE* to) {
+  std::fputs(
+      "usage:\n"
+      "  trellis run GRAPH.yaml [-o DIR] [--set BLOCK.PARAM=VALUE]... [-p PARAMS.yaml]... [--no-plots]\n"
+      "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's PNG plots\n"
+      "      (DIR defaults to out/<graph name>)\n"
+      "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
+      "  trellis blocks [TYPE]                          list block types, or document one\n"
+      "  trellis draw GRAPH.yaml [-o FILE.dot]          the diagram as Graphviz DOT\n"
+      "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
+      "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
+      "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
+      "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
+      "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
+      "      stop them in reverse order and report how each ended (docs/deploy.md)\n"
+      "exit status: 0 ok, 1 usage, 2 invalid graph, 3 run failed\n",
+      to);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace trellis::cli;
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? kUsage : kOk;
+  }
+  const std::string command = argv[1];
+  Options options;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "trellis: %s needs a value\n", flag);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    if (a == "-o" || a == "--output" || a == "--set" || a == "-s" || a == "-p" || a == "--params") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      if (a == "-o" || a == "--output") options.output = v;
+      else if (a == "-p" || a == "--params") options.load.override_files.push_back(v);
+      else options.load.sets.push_back(v);
+    } else if (a.rfind("--set=", 0) == 0) {
+      options.load.sets.push_back(a.substr(6));
+    } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      char* end = nullptr;
+      const double number = std::strtod(v, &end);
+      if (end == v || *end != '\0') {
+        std::fprintf(stderr, "trellis: %s takes a number, got '%s'\n", a.c_str(), v);
+        return kUsage;
+      }
+      if (a == "--duration") options.duration_s = number;
+      else if (a == "--rt-priority") options.rt_priority = static_cast<int>(number);
+      else options.cpu = static_cast<int>(number);
+    } else if (a == "--lock-memory") {
+      options.lock_memory = true;
+    } else if (a == "--no-plots") {
+      options.plots = false;
+    } else if (a == "-q" || a == "--quiet") {
+      options.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "trellis: unknown option '%s'\n", a.c_str());
+      usage(stderr);
+      return kUsage;
+    } else {
+      options.positional.push_back(a);
+    }
+  }
+  if (command == "run") return run_command(options);
+  if (command == "check") return check_command(options);
+  if (command == "blocks") return blocks_command(options);
+  if (command == "draw") return draw_command(options);
+  if (command == "launch") return launch_command(options);
+  if (command == "deploy") return deploy_command(options);
+  std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
+  usage(stderr);
+  return kUsage;
+}

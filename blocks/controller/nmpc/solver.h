@@ -1,0 +1,131 @@
+#pragma once
+// NMPC baseline of the paper (Sec. IV-E): the condensed OCP of ocp.h solved by a Gauss-Newton SQP with an L1
+// exact-penalty merit and Armijo backtracking, each QP solved by the dense interior-point method of qp.h.
+// Real-time contract: after construction, solve() allocates nothing, is capped in SQP iterations, QP iterations
+// and wall-clock time, never throws, and always returns an input within the bounds (the solution, or a fallback:
+// the shifted previous solution if it is still valid, else a stop). See docs/nmpc.md.
+
+#include <chrono>
+
+#include <Eigen/Core>
+
+#include "blocks/controller/nmpc/ocp.h"
+#include "blocks/controller/nmpc/params.h"
+#include "blocks/controller/nmpc/problem.h"
+#include "blocks/controller/nmpc/qp.h"
+
+namespace trellis::nmpc {
+
+// Why the SQP stopped. Which trajectory is applied is Result::fallback: a converged SQP iterate always; any other
+// iterate (also the RTI step) if it improved on the warm start and its predicted clearance deficit is within
+// fallback_clearance_tolerance or no worse than the warm start's; otherwise the shifted previous solution if it is
+// still valid, else a stop.
+enum class Status {
+  kSolved,            // SQP converged (||d||_inf <= step_tolerance); in RTI mode: the one QP step was taken
+  kMaxIterations,     // max_sqp_iterations QPs solved without convergence
+  kTimeout,           // time_budget exceeded
+  kLineSearchFailed,  // no sufficient decrease down to min_step
+  kQpFailed,          // the QP solver failed (iteration cap or numerical breakdown)
+  kInvalidInput,      // NaN/inf in the problem, or num_obstacles out of [0, max_obstacles]
+};
+
+enum class Fallback {
+  kNone,     // the SQP iterate is applied
+  kShifted,  // the previous solution, shifted by call_period
+  kStop,     // u = 0, r = 0
+};
+
+const char* to_string(Status status);
+const char* to_string(Fallback fallback);
+
+struct Result {
+  Eigen::Vector2d u0 = Eigen::Vector2d::Zero();  // the input to apply now, [u, r]
+  Status status = Status::kSolved;
+  Fallback fallback = Fallback::kNone;
+  int sqp_iterations = 0;   // QPs solved
+  int accepted_steps = 0;   // SQP steps accepted by the line search
+  int qp_iterations = 0;    // interior-point iterations, summed over the QPs
+  int num_constraints = 0;  // obstacle constraint rows after reachability pruning
+  double solve_time = 0.0;  // wall clock of the whole call [s]
+  double cost = 0.0;        // J (45) of the returned trajectory (NaN if the reference is not finite)
+  double merit = 0.0;       // J + obstacle_penalty * total squared-distance violation
+  double max_violation = 0.0;  // max over k = 1..N, obstacles of (r_safe - ||p_k - p_o,k||)^+ [m], returned traj
+  double step_norm = 0.0;      // ||d||_inf of the last QP
+};
+
+struct Counters {
+  long long solves = 0;
+  long long solved = 0, max_iterations = 0, timeouts = 0, line_search_failures = 0, qp_failures = 0,
+            invalid_inputs = 0;
+  long long fallbacks = 0, fallbacks_shifted = 0, fallbacks_stop = 0;
+};
+
+// What a QP observer sees after every QP solve (for tests and diagnostics; not called unless set).
+struct QpSnapshot {
+  const Eigen::MatrixXd& H;
+  const Eigen::VectorXd& g;
+  const Eigen::VectorXd& lower;
+  const Eigen::VectorXd& upper;
+  Eigen::Ref<const Eigen::MatrixXd> A;
+  Eigen::Ref<const Eigen::VectorXd> b;
+  double penalty;
+  QpStatus status;
+  const QpSolver& qp;
+};
+using QpObserver = void (*)(void* user, const QpSnapshot& snapshot);
+
+class Solver {
+ public:
+  explicit Solver(const Params& params);  // throws std::invalid_argument with params.validate()'s message
+
+  Result solve(const Problem& problem);
+  // Forgets the previous solution: the next solve starts from the reference inputs (clipped to the bounds).
+  void reset();
+  void reset_counters() { counters_ = Counters{}; }
+  // Run-time caps (e.g. a budget derived from the caller's tick period). Return false, changing nothing, if the
+  // value is outside the range Params::validate() accepts.
+  bool set_time_budget(double seconds);
+  bool set_max_sqp_iterations(int iterations);
+
+  const Params& params() const { return p_; }
+  const Counters& counters() const { return counters_; }
+  bool has_previous_solution() const { return has_prev_; }
+
+  // Trajectories returned by the last solve (solution or fallback): inputs [u_0, r_0, ..., r_{N-1}] and the
+  // states predicted from x0 under them (3 x (N+1)).
+  const Eigen::VectorXd& inputs() const { return inputs_; }
+  const Eigen::Matrix3Xd& states() const { return states_; }
+  Eigen::Vector2d input(int k) const { return inputs_.segment<2>(2 * k); }
+
+  // The last linearisation and QP. At a converged solve (status kSolved, fallback kNone, SQP mode) these are
+  // taken at the returned inputs, and the QP multipliers are the NLP's KKT multipliers (up to step_tolerance).
+  const CondensedOcp& ocp() const { return ocp_; }
+  const QpSolver& qp() const { return qp_; }
+
+  void set_qp_observer(QpObserver observer, void* user) {
+    observer_ = observer;
+    observer_user_ = user;
+  }
+
+ private:
+  bool problem_finite(const Problem& pb, bool& state_and_obstacles_ok) const;
+  void shifted_previous(Eigen::VectorXd& out) const;
+  void clip(Eigen::VectorXd& U) const;
+  void apply_fallback(const Problem& pb, bool checkable, Result& r);
+
+  Params p_;
+  int N_, n_;
+  double shift_;  // call_period in stages
+  CondensedOcp ocp_;
+  QpSolver qp_;
+  Counters counters_;
+  QpObserver observer_ = nullptr;
+  void* observer_user_ = nullptr;
+
+  Eigen::VectorXd U_, trial_, prev_, inputs_, lower_, upper_, b_, bound_max_;
+  Eigen::Matrix3Xd states_;
+  bool has_prev_ = false;
+  double plan_age_ = 0.0;  // how far prev_ has been shifted since it was computed [s]
+};
+
+}  // namespace trellis::nmpc

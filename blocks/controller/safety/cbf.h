@@ -1,0 +1,125 @@
+// Relaxed time-varying control barrier function for n static and moving circular obstacles, Eqs. (26)-(32),
+// with errata 2 (sign of the obstacle-motion term (29)) and 3 (L_gB = [L_gB_0, 0], frame-independent turning side).
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "blocks/library/params.h"
+#include "blocks/library/types.h"
+
+namespace trellis::laws {
+
+inline constexpr std::size_t kMaxObstacles = 16;
+
+// A circular obstacle, Eq. (5), with its velocity and safe radius; world frame, SI units.
+struct Obstacle {
+  double x = 0.0;       // [m]
+  double y = 0.0;       // [m]
+  double vx = 0.0;      // x_dot_oi [m/s]
+  double vy = 0.0;      // y_dot_oi [m/s]
+  double r_safe = 0.6;  // r_safe,i [m], > 0 (Table III: 0.6)
+};
+
+// Fixed-capacity obstacle list (no allocation). Only items[0 .. count) are used.
+struct ObstacleSet {
+  std::array<Obstacle, kMaxObstacles> items{};
+  std::size_t count = 0;
+
+  // Appends; returns false (and changes nothing) when full.
+  bool push(const Obstacle& o) {
+    if (count >= kMaxObstacles) {
+      return false;
+    }
+    items[count++] = o;
+    return true;
+  }
+};
+
+// The side the avoidance turn prefers while approaching, independent of any frame convention:
+// left = counter-clockwise seen from above (r > 0 about Z up, Fig. 2). The paper's default is left.
+enum class TurnSide { left, right };
+
+struct CbfParams {
+  double K = 0.08;         // CBF boundary constant of J = K B + C, Eq. (31) [1/s], valid [0, inf). Table III.
+  double C = 0.01;         // CBF relaxation constant, Eq. (31) [1/(m^2 s)], valid [0, inf). Table III.
+  double k_cbf = 1.0;      // turning gain of Eq. (32) [-], valid [0, inf). Not in the paper: docs/paper.md.
+  double r_max = 1.0;      // yaw-rate scale and bound of the turning term of Eq. (32) [rad/s], valid (0, inf).
+                           // Not in Table III: docs/paper.md.
+  double q_floor = 1e-3;   // floor on q_i = d_i^2 - r_i^2 [m^2], valid (0, inf): on or inside a safe circle the
+                           // barrier is evaluated at q_floor (no inf/NaN), see docs/paper.md.
+  double lgb_floor = 1e-2; // floor on |L_gB_0| [1/m^3], valid (0, inf): below it the surge authority of (32)
+                           // fades linearly to zero instead of dividing by ~0, see docs/paper.md.
+  double rate_fraction = 0.5;  // beta [-], valid [0, 1]: while active, u_o drives B_dot to beta J. beta = 0 is the
+                               // printed (32) (B_dot = 0), which stops the robot dead at static obstacles and
+                               // deadlocks against the tracking law; docs/paper.md.
+  TurnSide preferred_side = TurnSide::left;
+
+  ParamErrors validate() const;
+};
+
+inline constexpr std::array<FieldSpec<CbfParams>, 7> kCbfFields{{
+    {"K", "1/s", &CbfParams::K, Interval::non_negative(), "barrier growth constant of J = K B + C, Eq. (31)"},
+    {"C", "1/(m^2 s)", &CbfParams::C, Interval::non_negative(), "relaxation constant of J = K B + C, Eq. (31)"},
+    {"k_cbf", "", &CbfParams::k_cbf, Interval::non_negative(), "turning gain of Eq. (32)"},
+    {"r_max", "rad/s", &CbfParams::r_max, Interval::positive(), "yaw-rate scale of the turning term, Eq. (32)"},
+    {"q_floor", "m^2", &CbfParams::q_floor, Interval::positive(), "floor on q_i inside a safe circle"},
+    {"lgb_floor", "1/m^3", &CbfParams::lgb_floor, Interval::positive(), "floor on |L_gB_0| in Eq. (32)"},
+    {"rate_fraction", "", &CbfParams::rate_fraction, Interval::closed(0.0, 1.0),
+     "B_dot = rate_fraction * J while active (0: the printed B_dot = 0)"},
+}};
+
+// The barrier and its derivatives at one pose and time.
+struct BarrierState {
+  double B = 0.0;              // Eq. (26) [1/m^2]
+  double dB_dx = 0.0;          // dB/dx [1/m^3]
+  double dB_dy = 0.0;          // dB/dy [1/m^3]; dB/dpsi = 0
+  double LgB0 = 0.0;           // Eq. (28): dB/dx cos(psi) + dB/dy sin(psi) [1/m^3]; L_gB_1 = 0
+  double obstacle_rate = 0.0;  // Eq. (29), corrected sign: sum_i dB/dx_oi . xdot_oi [1/(m^2 s)]
+  std::size_t violations = 0;  // obstacles with q_i <= 0 (robot on or inside the safe circle)
+  int nearest = -1;            // index of the obstacle with the smallest clearance d_i - r_i, -1 if none
+  double nearest_q = kInf;     // its q_i = d_i^2 - r_i^2 [m^2] (unfloored; Eq. (48) uses it)
+};
+
+// Eqs. (26), (28), (29) with q_i = (x - x_oi)^2 + (y - y_oi)^2 - r_i^2 and B_i = 1 / q_i:
+//   dB/dx = sum -2 (x - x_oi) / q_i^2,   dB/dy = sum -2 (y - y_oi) / q_i^2,   dB/dpsi = 0
+//   L_gB  = [dB/dx cos psi + dB/dy sin psi, 0]                                       (28), erratum 3
+//   sum dB/dx_oi . xdot_oi = + sum 2 ((x - x_oi) xdot_oi + (y - y_oi) ydot_oi) / q_i^2   (29), erratum 2
+// Each q_i is floored at params.q_floor (the radial direction is kept), so the result is finite everywhere.
+BarrierState barrier_state(const Pose2& pose, const ObstacleSet& obstacles, const CbfParams& params);
+
+// Eq. (27): B_dot = L_gB u + sum dB/dx_oi . xdot_oi for a command u (only its surge part matters).
+double barrier_rate(const BarrierState& b, const VelocityCommand& u);
+
+// Eq. (30): I = L_gB u_c + sum dB/dx_oi . xdot_oi (= B_dot under u_c alone).
+double cbf_term_I(const BarrierState& b, const VelocityCommand& u_c);
+
+// Eq. (31): J = K B + C.
+double cbf_term_J(const BarrierState& b, const CbfParams& params);
+
+struct CbfOutput {
+  VelocityCommand u_o;         // Eq. (32)
+  double B = 0.0;              // Eq. (26)
+  double I = 0.0;              // Eq. (30)
+  double J = 0.0;              // Eq. (31)
+  double H = 0.0;              // turning argument of Eq. (32) [m/s]
+  double LgB0 = 0.0;           // Eq. (28)
+  bool active = false;         // I > J
+  std::size_t violations = 0;  // see BarrierState
+  int nearest = -1;
+  double nearest_q = kInf;
+};
+
+// Eq. (32) with erratum 3. With L_gB = [L0, 0] and n(L0) = L0 / max(L0^2, lgb_floor^2) (= 1/L0 when
+// |L0| >= lgb_floor), beta = rate_fraction:
+//   I <= J:  u_o = 0
+//   I >  J:  u_o.u = -(I - beta J) n(L0)     (B_dot under u_c + u_o is beta J when |L0| >= floor; the printed
+//                                             surge part -I / L0 is beta = 0, B_dot = 0; beta is forced to 0
+//                                             while the robot is on or inside a safe circle)
+//            H     = (I - J) n(L0)
+//            u_o.r = sigma k_cbf r_max tanh(H / r_max),  sigma = +1 for left, -1 for right.
+// The printed yaw term, -k_cbf r_max tanh(H / r_max), is sigma = -1 with Z up (a right turn).
+CbfOutput cbf_avoidance(const Pose2& pose, const VelocityCommand& u_c, const ObstacleSet& obstacles,
+                        const CbfParams& params);
+
+}  // namespace trellis::laws

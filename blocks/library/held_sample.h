@@ -1,0 +1,32 @@
+// The last accepted sample of a source that arrives at its own times (a GNSS fix, an IMU heading): which samples
+// replace it and how old it is. Shared by the world's sensor models, which hold a measurement between epochs, and
+// the controller's pose assembly, which holds what the sensors delivered.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace trellis::laws {
+
+// The last accepted sample of one source (GNSS position or IMU heading).
+struct HeldSource {
+  bool has = false;  // a sample was ever accepted
+  double stamp = 0.0;  // [s] time of validity of the held sample
+};
+
+// Whether an incoming sample replaces the held one: it must be flagged valid, have finite values and a finite
+// stamp, and not be older than the held sample (out-of-order or repeated old messages are ignored; the same
+// stamp again is accepted, so a source held between its own sample hits keeps its sample).
+inline bool accepts_sample(const HeldSource& held, bool valid, bool values_finite, double stamp) noexcept {
+  if (!valid || !values_finite || !std::isfinite(stamp)) {
+    return false;
+  }
+  return !held.has || stamp >= held.stamp;
+}
+
+// Age of the held sample at time t [s]: t - stamp, +inf when nothing was ever accepted.
+inline double sample_age(const HeldSource& held, double t) noexcept {
+  return held.has ? t - held.stamp : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace trellis::laws

@@ -1,0 +1,315 @@
+// Eqs. (26)-(32): barrier, gradient, obstacle-motion term (erratum 2), avoidance input (erratum 3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "blocks/library/angles.h"
+#include "blocks/controller/tracking/lyapunov.h"
+#include "blocks/controller/safety/cbf.h"
+#include "test_util.h"
+
+namespace trellis::laws {
+namespace {
+
+using testing::Rng;
+
+// Random obstacles and a robot pose with every q_i >= 0.5 m^2 (away from the floor).
+struct Scene {
+  Pose2 pose;
+  ObstacleSet obstacles;
+};
+
+Scene random_scene(Rng& rng, bool moving) {
+  for (;;) {
+    Scene s;
+    s.pose = Pose2{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
+    const int n = 1 + static_cast<int>(rng.uniform(0, 5));
+    bool ok = true;
+    for (int i = 0; i < n; ++i) {
+      Obstacle o{rng.uniform(-6, 6), rng.uniform(-6, 6), 0, 0, rng.uniform(0.2, 1.0)};
+      if (moving) {
+        o.vx = rng.uniform(-1.5, 1.5);
+        o.vy = rng.uniform(-1.5, 1.5);
+      }
+      const double q = std::pow(s.pose.x - o.x, 2) + std::pow(s.pose.y - o.y, 2) - o.r_safe * o.r_safe;
+      ok = ok && q > 0.5;
+      s.obstacles.push(o);
+    }
+    if (ok) {
+      return s;
+    }
+  }
+}
+
+ObstacleSet moved(const ObstacleSet& in, double dt) {
+  ObstacleSet out = in;
+  for (std::size_t i = 0; i < out.count; ++i) {
+    out.items[i].x += out.items[i].vx * dt;
+    out.items[i].y += out.items[i].vy * dt;
+  }
+  return out;
+}
+
+TEST(CbfLaw, BarrierValueEq26) {
+  ObstacleSet obs;
+  obs.push(Obstacle{2.0, 0.0, 0, 0, 0.6});
+  obs.push(Obstacle{0.0, -3.0, 0, 0, 1.0});
+  const BarrierState b = barrier_state(Pose2{0, 0, 0}, obs, CbfParams{});
+  EXPECT_NEAR(b.B, 1.0 / (4.0 - 0.36) + 1.0 / (9.0 - 1.0), 1e-15);
+  EXPECT_EQ(b.violations, 0u);
+  EXPECT_EQ(b.nearest, 0);
+  EXPECT_NEAR(b.nearest_q, 3.64, 1e-15);
+  EXPECT_EQ(barrier_state(Pose2{}, ObstacleSet{}, CbfParams{}).B, 0.0);  // no obstacles: no barrier
+}
+
+TEST(CbfLaw, GradientMatchesCentralDifferences) {
+  Rng rng(21);
+  const CbfParams p;
+  const double h = 1e-6;
+  for (int i = 0; i < 300; ++i) {
+    const Scene s = random_scene(rng, false);
+    const BarrierState b = barrier_state(s.pose, s.obstacles, p);
+    auto B_at = [&](double dx, double dy, double dpsi) {
+      return barrier_state(Pose2{s.pose.x + dx, s.pose.y + dy, s.pose.psi + dpsi}, s.obstacles, p).B;
+    };
+    const double scale = 1.0 + std::abs(b.dB_dx) + std::abs(b.dB_dy);
+    ASSERT_NEAR((B_at(h, 0, 0) - B_at(-h, 0, 0)) / (2 * h), b.dB_dx, 1e-6 * scale);
+    ASSERT_NEAR((B_at(0, h, 0) - B_at(0, -h, 0)) / (2 * h), b.dB_dy, 1e-6 * scale);
+    ASSERT_EQ(B_at(0, 0, 0.3), b.B);  // dB/dpsi = 0 (erratum 3: L_gB_1 = 0)
+    ASSERT_NEAR(b.LgB0, b.dB_dx * std::cos(s.pose.psi) + b.dB_dy * std::sin(s.pose.psi), 1e-15 * scale);
+  }
+}
+
+// Eq. (27) with the corrected (29) against a central difference of B along the robot's motion and the
+// obstacles' motion; the printed sign of (29) fails the same check.
+TEST(CbfLaw, BarrierRateMatchesFiniteDifferenceWithMovingObstacles) {
+  Rng rng(22);
+  const CbfParams p;
+  const double h = 1e-6;
+  int printed_wrong = 0;
+  for (int i = 0; i < 300; ++i) {
+    const bool moving = i % 3 != 0;
+    const Scene s = random_scene(rng, moving);
+    const VelocityCommand u{rng.uniform(-1.5, 1.5), rng.uniform(-2, 2)};
+    const Pose2 fwd = testing::unicycle_step(s.pose, u, h);
+    const Pose2 bwd = testing::unicycle_step(s.pose, u, -h);
+    const double fd =
+        (barrier_state(fwd, moved(s.obstacles, h), p).B - barrier_state(bwd, moved(s.obstacles, -h), p).B) / (2 * h);
+    const BarrierState b = barrier_state(s.pose, s.obstacles, p);
+    const double analytic = barrier_rate(b, u);
+    const double scale = 1.0 + std::abs(b.LgB0 * u.u) + std::abs(b.obstacle_rate);
+    ASSERT_NEAR(fd, analytic, 1e-6 * scale) << "scene " << i;
+    const double printed = b.LgB0 * u.u - b.obstacle_rate;  // Eq. (29) as printed
+    if (std::abs(fd - printed) > 1e-3 * scale) {
+      ++printed_wrong;
+    }
+    if (!moving) {
+      ASSERT_EQ(b.obstacle_rate, 0.0);
+    }
+  }
+  EXPECT_GT(printed_wrong, 150);  // every scene with a moving obstacle (up to those with tiny terms)
+}
+
+TEST(CbfLaw, InactiveWhenIBelowJ) {
+  Rng rng(23);
+  const CbfParams p;
+  int inactive = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Scene s = random_scene(rng, i % 2 == 0);
+    const VelocityCommand u_c{rng.uniform(-1, 1.5), rng.uniform(-1, 1)};
+    const CbfOutput out = cbf_avoidance(s.pose, u_c, s.obstacles, p);
+    const BarrierState b = barrier_state(s.pose, s.obstacles, p);
+    ASSERT_EQ(out.I, cbf_term_I(b, u_c));
+    ASSERT_EQ(out.J, p.K * out.B + p.C);
+    ASSERT_EQ(out.active, out.I > out.J);
+    if (!out.active) {
+      ++inactive;
+      ASSERT_EQ(out.u_o.u, 0.0);
+      ASSERT_EQ(out.u_o.r, 0.0);
+    }
+  }
+  EXPECT_GT(inactive, 100);
+}
+
+// When active (and |L_gB_0| >= lgb_floor): B_dot under u_c + u_o is beta J (beta = rate_fraction), analytically
+// and by finite difference; beta = 0 is the printed B_dot = 0.
+TEST(CbfLaw, ActiveInputSetsBarrierRate) {
+  for (double beta : {0.0, 0.5, 1.0}) {
+    Rng rng(24);
+    CbfParams p;
+    p.rate_fraction = beta;
+    int active = 0;
+    for (int i = 0; i < 3000 && active < 300; ++i) {
+      const Scene s = random_scene(rng, i % 2 == 0);
+      const VelocityCommand u_c{rng.uniform(-1, 1.5), rng.uniform(-1, 1)};
+      const CbfOutput out = cbf_avoidance(s.pose, u_c, s.obstacles, p);
+      if (!out.active || std::abs(out.LgB0) < p.lgb_floor) {
+        continue;
+      }
+      ++active;
+      const VelocityCommand u{u_c.u + out.u_o.u, u_c.r + out.u_o.r};
+      const BarrierState b = barrier_state(s.pose, s.obstacles, p);
+      const double scale = std::abs(out.I) + std::abs(b.obstacle_rate) + out.J;
+      ASSERT_NEAR(barrier_rate(b, u), beta * out.J, 1e-12 * scale);
+      ASSERT_LT(barrier_rate(b, u), out.J + 1e-12 * scale);  // the relaxed condition B_dot <= K B + C
+      ASSERT_NEAR(out.u_o.u, -(out.I - beta * out.J) / out.LgB0, 1e-12 * std::abs(out.u_o.u));  // erratum 3
+      ASSERT_LT(out.u_o.u * out.LgB0, 0.0);  // u_o always lowers B_dot
+      ASSERT_NEAR(out.H, (out.I - out.J) / out.LgB0, 1e-12 * std::abs(out.H));
+      const double h = 1e-6;
+      const double fd = (barrier_state(testing::unicycle_step(s.pose, u, h), moved(s.obstacles, h), p).B -
+                         barrier_state(testing::unicycle_step(s.pose, u, -h), moved(s.obstacles, -h), p).B) /
+                        (2 * h);
+      ASSERT_NEAR(fd, beta * out.J, 1e-6 * (1 + scale));
+      if (b.obstacle_rate == 0.0) {  // static obstacles: the printed law (beta = 0) stops the surge exactly
+        ASSERT_NEAR(u.u, beta * out.J / out.LgB0, 1e-12 * (1 + std::abs(u_c.u)));
+      }
+    }
+    EXPECT_GE(active, 100);
+  }
+}
+
+Scene dead_ahead() {
+  Scene s;
+  s.pose = Pose2{0, 0, 0};
+  s.obstacles.push(Obstacle{2.0, 0.0, 0, 0, 0.6});
+  return s;
+}
+
+TEST(CbfLaw, DeadAheadTurnsToPreferredSide) {
+  const Scene s = dead_ahead();
+  const VelocityCommand u_c{0.7, 0.0};
+  CbfParams left;
+  left.preferred_side = TurnSide::left;
+  CbfParams right = left;
+  right.preferred_side = TurnSide::right;
+  const CbfOutput l = cbf_avoidance(s.pose, u_c, s.obstacles, left);
+  const CbfOutput r = cbf_avoidance(s.pose, u_c, s.obstacles, right);
+  ASSERT_TRUE(l.active);
+  EXPECT_GT(l.H, 0.0);
+  EXPECT_GT(l.u_o.r, 0.0);  // left = counter-clockwise about Z up
+  EXPECT_LT(r.u_o.r, 0.0);
+  EXPECT_EQ(l.u_o.r, -r.u_o.r);
+  EXPECT_EQ(l.u_o.u, r.u_o.u);
+  // The printed yaw term -k_cbf r_max tanh(H / r_max), read with Z up, is the right turn.
+  EXPECT_EQ(r.u_o.r, -left.k_cbf * left.r_max * std::tanh(l.H / left.r_max));
+  EXPECT_LE(std::abs(l.u_o.r), left.k_cbf * left.r_max);
+}
+
+// Closed loop: the unicycle tracks a straight reference along +X (law (6), Table III gains, u_d = 0.7 m/s)
+// through a static obstacle at (5, 0), with u = u_c + u_o. Returns the final x; reports the smallest q and the
+// lateral position when abeam of the obstacle.
+double pass_obstacle(const CbfParams& p, double& min_q, double& y_abeam) {
+  ObstacleSet obs;
+  obs.push(Obstacle{5.0, 0.0, 0, 0, 0.6});
+  const TrackingGains g;
+  const ReferenceRates ref{0.7, 0.0};
+  Pose2 robot{0, 0, 0};
+  min_q = kInf;
+  y_abeam = 0.0;
+  const double dt = 0.01;
+  for (int k = 0; k < 6000; ++k) {  // 60 s
+    const double t = k * dt;
+    const Pose2 desired{std::min(0.7 * t, 30.0), 0.0, 0.0};  // the reference stops at x = 30 m
+    const VelocityCommand u_c =
+        lyapunov_tracking_law(body_frame_error(desired, robot), desired.x < 30.0 ? ref : ReferenceRates{}, g);
+    const CbfOutput out = cbf_avoidance(robot, u_c, obs, p);
+    min_q = std::min(min_q, out.nearest_q);
+    const double x_before = robot.x;
+    robot = testing::unicycle_step(robot, VelocityCommand{u_c.u + out.u_o.u, u_c.r + out.u_o.r}, dt);
+    if (x_before < 5.0 && robot.x >= 5.0) {
+      y_abeam = robot.y;
+    }
+  }
+  return robot.x;
+}
+
+// The turning term resolves the dead-ahead case on the chosen side, without entering the safe circle. With the
+// printed surge part (beta = 0: B_dot = 0) the surge is exactly zero while active, and the robot stops for good
+// 4.7 m before the obstacle, its tracking yaw rate balancing the turning term: the deadlock of the printed law.
+TEST(CbfLaw, DeadAheadIsResolvedWithoutDeadlock) {
+  double min_q = 0, y_abeam = 0;
+  CbfParams left;
+  EXPECT_GT(pass_obstacle(left, min_q, y_abeam), 29.0);  // past the obstacle, back on the path at its end
+  EXPECT_GT(min_q, 0.0);
+  EXPECT_GT(y_abeam, 0.6);  // passed with the obstacle on its right
+  CbfParams right;
+  right.preferred_side = TurnSide::right;
+  EXPECT_GT(pass_obstacle(right, min_q, y_abeam), 29.0);
+  EXPECT_GT(min_q, 0.0);
+  EXPECT_LT(y_abeam, -0.6);
+  CbfParams printed;
+  printed.rate_fraction = 0.0;
+  EXPECT_LT(pass_obstacle(printed, min_q, y_abeam), 1.0);  // stuck
+  CbfParams no_turn;
+  no_turn.k_cbf = 0.0;
+  EXPECT_LT(pass_obstacle(no_turn, min_q, y_abeam), 5.0 - 0.6);  // without the turning term: stuck in front
+  EXPECT_GT(min_q, 0.0);
+}
+
+// On or inside the safe circle: finite outputs; motion deeper is stopped, motion out is let through.
+TEST(CbfLaw, InsideSafeCircleIsFiniteAndLetsTheRobotOut) {
+  ObstacleSet obs;
+  obs.push(Obstacle{1.0, 0.0, 0, 0, 0.6});
+  const CbfParams p;
+  for (double x : {0.4, 0.5, 0.7, 1.0}) {  // q = 0 at x = 0.4; x = 1.0 is the centre
+    for (double psi : {0.0, kPi, 1.0}) {
+      for (double u : {-0.7, 0.0, 0.7}) {
+        const CbfOutput out = cbf_avoidance(Pose2{x, 0.0, psi}, VelocityCommand{u, 0.0}, obs, p);
+        ASSERT_TRUE(std::isfinite(out.B) && std::isfinite(out.I) && std::isfinite(out.J));
+        ASSERT_TRUE(std::isfinite(out.u_o.u) && std::isfinite(out.u_o.r));
+        ASSERT_EQ(out.violations, 1u);
+        ASSERT_LE(out.B, 1.0 / p.q_floor);
+      }
+    }
+  }
+  // 0.1 m inside, heading into the obstacle: stopped exactly (beta is forced to 0); heading out: untouched.
+  const CbfOutput in = cbf_avoidance(Pose2{0.5, 0.0, 0.0}, VelocityCommand{0.7, 0.0}, obs, p);
+  ASSERT_TRUE(in.active);
+  EXPECT_NEAR(0.7 + in.u_o.u, 0.0, 1e-12);
+  const CbfOutput out = cbf_avoidance(Pose2{0.5, 0.0, kPi}, VelocityCommand{0.7, 0.0}, obs, p);
+  EXPECT_FALSE(out.active);
+}
+
+// L_gB_0 -> 0 with a moving obstacle (robot broadside to an obstacle closing in from the side): u_o stays
+// finite, bounded by |I| / lgb_floor, and continuous in the heading through L_gB_0 = 0.
+TEST(CbfLaw, VanishingSurgeAuthorityIsBoundedAndContinuous) {
+  ObstacleSet obs;
+  obs.push(Obstacle{0.0, 1.5, 0.0, -1.0, 0.6});  // 1.5 m to the left, approaching at 1 m/s
+  const CbfParams p;
+  CbfOutput prev;
+  bool first = true;
+  for (int k = -2000; k <= 2000; ++k) {
+    const double psi = 2e-5 * k;  // heading through 0: L_gB_0 ~ sin(psi) crosses zero
+    const CbfOutput out = cbf_avoidance(Pose2{0, 0, psi}, VelocityCommand{0.0, 0.0}, obs, p);
+    ASSERT_TRUE(out.active);
+    ASSERT_LE(std::abs(out.u_o.u), std::abs(out.I) / p.lgb_floor * (1 + 1e-12));
+    ASSERT_LE(std::abs(out.u_o.r), p.k_cbf * p.r_max);
+    if (!first) {
+      // Lipschitz in L_gB_0 with constant 1 / lgb_floor^2 (I and J do not depend on the heading here).
+      const double dL = std::abs(out.LgB0 - prev.LgB0);
+      const double lip = dL / (p.lgb_floor * p.lgb_floor) * (1 + 1e-9);
+      ASSERT_LE(std::abs(out.u_o.u - prev.u_o.u), out.I * lip + 1e-12);
+      ASSERT_LE(std::abs(out.u_o.r - prev.u_o.r), p.k_cbf * (out.I - out.J) * lip + 1e-12);
+    }
+    first = false;
+    prev = out;
+  }
+  const CbfOutput zero = cbf_avoidance(Pose2{0, 0, 0}, VelocityCommand{0.0, 0.0}, obs, p);
+  EXPECT_EQ(zero.LgB0, 0.0);
+  EXPECT_EQ(zero.u_o.u, 0.0);
+}
+
+TEST(CbfLaw, FixedCapacity) {
+  ObstacleSet obs;
+  for (std::size_t i = 0; i < kMaxObstacles; ++i) {
+    ASSERT_TRUE(obs.push(Obstacle{10.0 + static_cast<double>(i), 0.0, 0, 0, 0.6}));
+  }
+  EXPECT_FALSE(obs.push(Obstacle{}));
+  EXPECT_EQ(obs.count, kMaxObstacles);
+  const BarrierState b = barrier_state(Pose2{}, obs, CbfParams{});
+  EXPECT_EQ(b.nearest, 0);
+  EXPECT_GT(b.B, 0.0);
+}
+
+}  // namespace
+}  // namespace trellis::laws
