@@ -13,7 +13,10 @@
 //                  has no feedthrough (e.g. a unit delay's initial condition).
 //   output(tick)   at every sample hit of the block (continuous blocks: every major step and, when they feed an
 //                  integrated state, every solver evaluation). Writes outputs.
-//   update(tick)   after all outputs of a major step, at sample hits: advances discrete states.
+//   update(tick)   after all outputs of a major step, at sample hits: advances discrete states. It may use what
+//                  output() of the same tick computed (control.nmpc keeps the plan its solve left in the solver's
+//                  workspace); whatever carries over to the next tick is declared state, never a member that
+//                  output() changes.
 //   derivatives()  continuous blocks: writes d(state)/dt.
 //   report(m)      after the run: block-level metrics (solver statistics and the like).
 //   terminate()    after the run or when it is stopped: last actions (an io block sends its safe command).

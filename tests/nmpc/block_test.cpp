@@ -227,6 +227,48 @@ TEST(NmpcBlock, StaticAndMovingObstaclesKeepTheirClearanceInClosedLoop) {
   RecordProperty("min_distance_m", std::to_string(closest));
 }
 
+// The warm start and the previous input are declared discrete state (runtime/block.h's contract): output() from
+// the same state and inputs gives the same command, however often it is called and whatever ran in between.
+TEST(NmpcBlock, OutputIsAFunctionOfInputsAndDeclaredState) {
+  const std::vector<double> cone = {5.0, 0.45, 0, 0, 0.6};
+  Loop loop(kLine, det("{}"), cone, {0.0, 0.0, 0.0});
+  for (int k = 0; k < 300; ++k) loop.tick(k * loop.dt, k);  // near the cone: the warm start matters
+  BlockHarness& nmpc = loop.nmpc;
+  ASSERT_EQ(nmpc.declarations().discrete_states(), 4 + 2 * kN);
+  const double t = 300 * loop.dt;
+  loop.reference.set_input("h", {t});
+  loop.reference.step(t, 300);
+  const std::vector<double> pose = {loop.x(0), loop.x(1), loop.x(2)};
+  const std::vector<double> window = vec(loop.reference.output("window"));
+  auto set_inputs = [&] {
+    nmpc.set_input("pose", pose);
+    nmpc.set_input("window", window);
+    nmpc.set_input("obstacles", cone);
+  };
+  set_inputs();
+  const Eigen::VectorXd state = nmpc.discrete_state();
+  EXPECT_EQ(state[2], 1.0) << "a plan is held";
+  nmpc.output_at(t, 300);
+  const Eigen::VectorXd u = nmpc.output("u"), plan = nmpc.output("plan");
+  nmpc.output_at(t, 300);  // again, without an update: the same, and the state untouched
+  EXPECT_EQ(nmpc.output("u"), u);
+  EXPECT_EQ(Eigen::VectorXd(nmpc.discrete_state()), state);
+  nmpc.update_at(t, 300);
+  for (int k = 301; k < 320; ++k) loop.tick(k * loop.dt, k);  // the state moves on
+  EXPECT_NE(Eigen::VectorXd(nmpc.discrete_state()), state);
+  nmpc.discrete_state() = state;  // back to the earlier state, with the earlier inputs
+  set_inputs();
+  nmpc.output_at(t, 300);
+  EXPECT_EQ(nmpc.output("u"), u);
+  EXPECT_EQ(nmpc.output("plan"), plan);
+  // Without the held plan the solve starts from the reference inputs: another state, another iterate.
+  Eigen::VectorXd no_plan = state;
+  no_plan[2] = 0.0;
+  nmpc.discrete_state() = no_plan;
+  nmpc.output_at(t, 300);
+  EXPECT_NE(nmpc.output("plan"), plan);
+}
+
 TEST(NmpcBlock, UsesThePresentObstaclesNearestTheRobot) {
   // Dead ahead at 0.8 m: constrained. Absent slots (r_safe <= 0) and, with max_obstacles 1, a farther one are not.
   auto rows = [](const std::string& params, std::vector<double> obstacles) {

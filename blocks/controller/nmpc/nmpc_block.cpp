@@ -3,7 +3,9 @@
 //
 // Per call (each sample hit): the problem is filled in place from the pose, the reference window of
 // reference.waypoints_horizon and the obstacle slots (constant-velocity prediction over the horizon), solved with
-// the shifted previous solution as warm start (the solver does it), and the first input applied. The hooks
+// the shifted previous solution as warm start, and the first input applied. The warm start and the previous input
+// (u_prev of the rate penalty) are the block's declared discrete state: output() solves from them, update()
+// stores the new plan, so that output() is a function of time, inputs, state and parameters. The hooks
 // allocate nothing: the solver's workspace, the problem and the per-call timing buffers are allocated in the
 // constructor or initialize(). Wall-clock and CPU solve times go to metrics.json (report()), never to a signal.
 
@@ -106,6 +108,7 @@ class NmpcBlock final : public Block {
     iterations_ = d.output("iterations", 2, "[SQP iterations (QPs solved), interior-point iterations] of the call");
     constraints_ = d.output("constraints", 1, "obstacle constraint rows in the QP (after reachability pruning)");
     plan_ = d.output("plan", 2 * (N + 1), "predicted positions [x_0, y_0, ..., x_N, y_N] of the applied plan (m)");
+    d.discrete_states(kWarmStartInputs + 2 * N);
     // No sample time of its own: it inherits the controller's rate (100 Hz in the subsystems), or takes
     // `sample_time: 0.1` for the paper's 10 Hz. The warm-start shift is that period (Params::call_period).
   }
@@ -143,7 +146,7 @@ class NmpcBlock final : public Block {
     if (!solver_ || solver_->params().call_period != q.call_period) solver_.emplace(q);  // allocates: not a hook
     solver_->reset();
     solver_->reset_counters();
-    u_prev_.setZero();
+    discrete_state().setZero();  // no previous input, no plan
     calls_ = 0;
     max_wall_us_ = max_cpu_us_ = sum_wall_us_ = 0.0;
     sum_sqp_ = sum_qp_ = 0;
@@ -160,8 +163,10 @@ class NmpcBlock final : public Block {
   void output(const Tick&) override {
     nmpc::Problem& pb = *problem_;
     const int N = params_.horizon;
+    const auto xd = discrete_state();
+    solver_->restore_warm_start(xd[kHasPlan] != 0.0, xd[kPlanAge], xd.tail(2 * N));
     pb.x0 = in<3>(pose_);
-    pb.u_prev = u_prev_;
+    pb.u_prev = xd.head<2>();
     const auto w = in(window_);
     // A window built for another T_s is a configuration error that only shows at run time: it makes the
     // reference invalid, so the solver reports invalid_input and falls back (counted), instead of tracking a
@@ -190,8 +195,16 @@ class NmpcBlock final : public Block {
       plan[2 * k] = X(0, k);
       plan[2 * k + 1] = X(1, k);
     }
-    u_prev_ = r.u0;
     record(r, cpu_us);
+  }
+
+  // The solve of this tick's output() left its plan in the solver; keep it, and the applied input, as state.
+  void update(const Tick&) override {
+    auto xd = discrete_state();
+    xd.head<2>() = out<2>(u_);
+    xd[kHasPlan] = solver_->has_previous_solution() ? 1.0 : 0.0;
+    xd[kPlanAge] = solver_->plan_age();
+    xd.tail(2 * params_.horizon) = solver_->previous_inputs();
   }
 
   void report(MetricsReport& m) const override {
@@ -299,12 +312,14 @@ class NmpcBlock final : public Block {
     int slot;
   };
 
+  // Discrete state: [u_prev (2), has_plan, plan_age (s), previous plan's inputs (2N)].
+  static constexpr int kHasPlan = 2, kPlanAge = 3, kWarmStartInputs = 4;
+
   nmpc::Params params_;
   std::optional<nmpc::Solver> solver_;
   std::unique_ptr<nmpc::Problem> problem_;
   std::array<Candidate, kMaxSlots> candidates_{};
   std::array<Eigen::Vector2d, nmpc::kMaxObstacles> positions_{}, velocities_{};
-  Eigen::Vector2d u_prev_ = Eigen::Vector2d::Zero();
 
   double budget_us_;
   std::string prefix_;

@@ -79,6 +79,12 @@ void Solver::reset() {
   plan_age_ = 0.0;
 }
 
+void Solver::restore_warm_start(bool has_plan, double plan_age, const Eigen::Ref<const Eigen::VectorXd>& inputs) {
+  has_prev_ = has_plan;
+  plan_age_ = plan_age;
+  prev_ = inputs;
+}
+
 void Solver::clip(Eigen::VectorXd& U) const { U = U.cwiseMax(-bound_max_).cwiseMin(bound_max_); }
 
 bool Solver::problem_finite(const Problem& pb, bool& state_and_obstacles_ok) const {

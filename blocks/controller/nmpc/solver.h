@@ -89,7 +89,15 @@ class Solver {
 
   const Params& params() const { return p_; }
   const Counters& counters() const { return counters_; }
+
+  // The warm start of the next solve: the previous plan's inputs [u_0, r_0, ..., r_{N-1}], whether there is one,
+  // and how far it has been shifted since it was computed [s]. solve() replaces it. A caller that keeps it as
+  // state of its own (the runtime block's discrete state) restores it before each solve and reads it back after.
   bool has_previous_solution() const { return has_prev_; }
+  double plan_age() const { return plan_age_; }
+  const Eigen::VectorXd& previous_inputs() const { return prev_; }
+  // Allocates nothing; `inputs` has 2N elements.
+  void restore_warm_start(bool has_plan, double plan_age, const Eigen::Ref<const Eigen::VectorXd>& inputs);
 
   // Trajectories returned by the last solve (solution or fallback): inputs [u_0, r_0, ..., r_{N-1}] and the
   // states predicted from x0 under them (3 x (N+1)).
