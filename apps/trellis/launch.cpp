@@ -43,6 +43,9 @@
 #include <vector>
 
 #include "apps/trellis/commands.h"
+#include "runtime/diagnostics.h"
+#include "runtime/settings_reader.h"
+#include "runtime/yaml_util.h"
 
 #ifdef TRELLIS_HAVE_DDS_BLOCKS
 #include "io/dds/config.h"
@@ -94,83 +97,97 @@ std::string generated_tag() {
   return buf;
 }
 
-// Throws std::runtime_error with file:line: what.
+// The launch file's settings, declared like block parameters (runtime/settings_reader.h): kinds, defaults,
+// ranges and docs in one place, every error at its file:line:column.
+const std::vector<ParamSpec>& launch_settings() {
+  static const std::vector<ParamSpec> specs = {
+      param::text("name", "", "the deployment's name (default: the file's stem)"),
+      param::integer("domain_id", 0, "DDS domain, exported as TRELLIS_DDS_DOMAIN and ROS_DOMAIN_ID")
+          .in(Interval::closed(0, 232)),
+      param::choice("network", "loopback", {"loopback", "environment"},
+                    "loopback: a loopback-only Cyclone configuration; environment: the caller's CYCLONEDDS_URI"),
+      param::text("discovery_tag", "auto", "auto: $TRELLIS_DDS_TAG, else a new unique tag; \"\": none; or a fixed tag"),
+      param::text("output", "", "each process writes to <output>/<name>/ (default: out/<name>)"),
+      param::real("stop_timeout", 5.0, "s", "from SIGTERM to SIGKILL, per process").in(Interval{0.0, 600.0, true, false}),
+      param::real("duration", 0.0, "s", "before everything is stopped; 0: until SIGINT/SIGTERM")
+          .in(Interval::closed(0.0, 1e7)),
+  };
+  return specs;
+}
+
+const std::vector<ParamSpec>& process_settings() {
+  static const std::vector<ParamSpec> specs = {
+      param::text("name", "", "the process's name: letters, digits, '_' and '-'").required(),
+      param::path("graph", "", "the graph it deploys, relative to the launch file").required(),
+      param::choice("on_exit", "continue", {"continue", "stop_all"}, "what its exit does to the others"),
+      param::real("delay", 0.0, "s", "wait before it starts").in(Interval::closed(0.0, 3600.0)),
+  };
+  return specs;
+}
+
+bool valid_process_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+ProcessSpec read_process(const YAML::Node& p, const std::string& path, const std::vector<ProcessSpec>& earlier,
+                         DiagnosticSink& sink) {
+  const Params q = read_settings(p, path, process_settings(), {"args"}, "a process", sink);
+  ProcessSpec ps;
+  if (!p.IsMap()) return ps;
+  ps.name = q.text("name");
+  if (p["name"] && !valid_process_name(ps.name))
+    sink.error(loc_of(p["name"], path), "a process name uses letters, digits, '_' and '-', found '" + ps.name + "'");
+  for (const auto& other : earlier)
+    if (other.name == ps.name) sink.error(loc_of(p["name"], path), "two processes named '" + ps.name + "'");
+  ps.graph = q.text("graph");
+  ps.stop_all_on_exit = q.text("on_exit") == "stop_all";
+  ps.delay_s = q.real("delay");
+  if (const YAML::Node args = p["args"]) {
+    if (!args.IsSequence()) sink.error(loc_of(args, path), std::string("args is a list of strings, found ") + yaml_type_name(args));
+    for (const YAML::Node& a : args) {
+      if (a.IsScalar()) ps.args.push_back(a.Scalar());
+      else sink.error(loc_of(a, path), "args is a list of strings, found " + std::string(yaml_type_name(a)));
+    }
+  }
+  return ps;
+}
+
+// Throws GraphError with every problem of the file, each at its file:line:column.
 LaunchSpec read_launch_file(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw GraphError({path, 0, 0}, "cannot read launch file '" + path + "'");
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw GraphError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
   }
-  auto where = [&](const YAML::Node& n) { return path + ":" + std::to_string(n.Mark().line + 1) + ": "; };
-  if (!root.IsMap()) throw std::runtime_error(path + ": a launch file is a map with 'processes'");
-  static const char* keys[] = {"name", "domain_id", "network", "discovery_tag", "output", "stop_timeout", "duration",
-                               "processes"};
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (std::find_if(std::begin(keys), std::end(keys), [&](const char* a) { return k == a; }) == std::end(keys))
-      throw std::runtime_error(where(it->first) + "unknown key '" + k +
-                               "' (expected name, domain_id, network, discovery_tag, output, stop_timeout, duration, "
-                               "processes)");
-  }
+  DiagnosticSink sink;
+  const Params settings = read_settings(root, path, launch_settings(), {"processes"}, "a launch file", sink);
+  if (!root.IsMap()) sink.throw_if_any();
   LaunchSpec s;
-  const fs::path dir = fs::path(path).parent_path();
-  s.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
-  try {
-    if (root["domain_id"]) s.domain_id = root["domain_id"].as<int>();
-    if (root["stop_timeout"]) s.stop_timeout_s = root["stop_timeout"].as<double>();
-    if (root["duration"]) s.duration_s = root["duration"].as<double>();
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": expected a number");
-  }
-  if (s.domain_id < 0 || s.domain_id > 232) throw std::runtime_error(where(root["domain_id"]) + "domain_id must be in [0, 232]");
-  if (s.stop_timeout_s <= 0) throw std::runtime_error(where(root["stop_timeout"]) + "stop_timeout must be > 0");
-  const std::string network = root["network"] ? root["network"].as<std::string>() : "loopback";
-  if (network != "loopback" && network != "environment")
-    throw std::runtime_error(where(root["network"]) + "network is 'loopback' or 'environment', found '" + network + "'");
-  s.loopback = network == "loopback";
-  const std::string tag = root["discovery_tag"] ? root["discovery_tag"].as<std::string>() : "auto";
+  s.name = settings.text("name").empty() ? fs::path(path).stem().string() : settings.text("name");
+  s.domain_id = static_cast<int>(settings.integer("domain_id"));
+  s.loopback = settings.text("network") == "loopback";
+  const std::string& tag = settings.text("discovery_tag");
   if (tag == "auto") {
     const char* env = std::getenv("TRELLIS_DDS_TAG");
     s.tag = env != nullptr && *env != '\0' ? env : generated_tag();
   } else {
     s.tag = tag;
   }
-  s.output = root["output"] ? root["output"].as<std::string>() : "out/" + s.name;
+  s.output = settings.text("output").empty() ? "out/" + s.name : settings.text("output");
+  s.stop_timeout_s = settings.real("stop_timeout");
+  s.duration_s = settings.real("duration");
   const YAML::Node procs = root["processes"];
-  if (!procs || !procs.IsSequence() || procs.size() == 0)
-    throw std::runtime_error(path + ": 'processes' must list at least one process");
-  for (const YAML::Node& p : procs) {
-    if (!p.IsMap() || !p["name"] || !p["graph"])
-      throw std::runtime_error(where(p) + "a process needs 'name' and 'graph'");
-    for (auto it = p.begin(); it != p.end(); ++it) {
-      const std::string k = it->first.Scalar();
-      if (k != "name" && k != "graph" && k != "args" && k != "on_exit" && k != "delay")
-        throw std::runtime_error(where(it->first) + "unknown key '" + k +
-                                 "' in a process (expected name, graph, args, on_exit, delay)");
-    }
-    ProcessSpec ps;
-    ps.name = p["name"].as<std::string>();
-    for (char c : ps.name)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-')
-        throw std::runtime_error(where(p["name"]) + "a process name uses letters, digits, '_' and '-'");
-    for (const auto& other : s.processes)
-      if (other.name == ps.name) throw std::runtime_error(where(p["name"]) + "two processes named '" + ps.name + "'");
-    const fs::path g = p["graph"].as<std::string>();
-    ps.graph = (g.is_absolute() ? g : dir / g).lexically_normal().string();
-    if (p["args"]) {
-      if (!p["args"].IsSequence()) throw std::runtime_error(where(p["args"]) + "args is a list of strings");
-      for (const YAML::Node& a : p["args"]) ps.args.push_back(a.as<std::string>());
-    }
-    if (p["on_exit"]) {
-      const std::string e = p["on_exit"].as<std::string>();
-      if (e != "continue" && e != "stop_all")
-        throw std::runtime_error(where(p["on_exit"]) + "on_exit is 'continue' or 'stop_all'");
-      ps.stop_all_on_exit = e == "stop_all";
-    }
-    if (p["delay"]) ps.delay_s = p["delay"].as<double>();
-    s.processes.push_back(std::move(ps));
+  if (!procs || !procs.IsSequence() || procs.size() == 0) {
+    sink.error(loc_of(procs ? procs : root, path), "'processes' must list at least one process");
+  } else {
+    for (const YAML::Node& p : procs) s.processes.push_back(read_process(p, path, s.processes, sink));
   }
+  sink.throw_if_any();
   return s;
 }
 
@@ -233,8 +250,8 @@ int launch_command(const Options& o) {
   LaunchSpec spec;
   try {
     spec = read_launch_file(o.positional[0]);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "trellis: %s\n", e.what());
+  } catch (const GraphError& e) {
+    for (const Diagnostic& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
     return kInvalidGraph;
   }
   if (!o.output.empty()) spec.output = o.output;

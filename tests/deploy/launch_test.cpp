@@ -115,7 +115,30 @@ TEST(Launch, BadLaunchFilesAreRefusedWithTheirLine) {
   auto launcher = l.start(f);
   const int status = launcher->wait(10000ms);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << l.log();
-  EXPECT_NE(l.log().find("launch.yaml:2: unknown key 'process'"), std::string::npos) << l.log();
+  EXPECT_NE(l.log().find("launch.yaml:2:1: error: unknown key 'process' in a launch file"), std::string::npos)
+      << l.log();
+}
+
+// Values are checked like block parameters, all of them, each at its line and column; nothing starts.
+TEST(Launch, BadValuesAreRefusedWithTheirRangeAndPosition) {
+  Launch l("badvalues");
+  const auto f = l.file("domain_id: 300\nstop_timeout: .nan\nduration: -1\nnetwork: lan\nprocesses:\n"
+                        "  - {name: a, graph: x.yaml, delay: 1e300}\n"
+                        "  - {name: 'b c', graph: y.yaml, on_exit: sometimes, args: [1, [2]]}\n"
+                        "  - {graph: z.yaml}\n");
+  auto launcher = l.start(f);
+  const int status = launcher->wait(10000ms);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << l.log();
+  const std::string log = l.log();
+  for (const char* expected : {"launch.yaml:1:12: error: parameter 'domain_id' = 300 is out of range",
+                               "launch.yaml:2:15: error: parameter 'stop_timeout'", "launch.yaml:3:11: error:",
+                               "launch.yaml:4:10: error:", "launch.yaml:6:37: error: parameter 'delay'",
+                               "launch.yaml:7:12: error: a process name", "launch.yaml:7:43: error:",
+                               "launch.yaml:7:64: error: args is a list of strings",
+                               "launch.yaml:8:5: error: a process needs 'name'"}) {
+    EXPECT_NE(log.find(expected), std::string::npos) << expected << "\n" << log;
+  }
+  EXPECT_EQ(log.find("trellis launch:"), std::string::npos) << "nothing was started\n" << log;
 }
 
 }  // namespace
