@@ -29,14 +29,13 @@ blocks:
       reference.file: orchards/serpentine_exp1.csv
       time_scale.enabled: false
       lambda.enabled: false
-      lyap.guarantee_c: 0.7
+      c: 0.7                         # lyap.guarantee_c (and lambda.c, unused while lambda is disabled)
   tracker_scaled:
     include: subsystems/lyapunov_tracker.yaml
     params:
       reference.file: orchards/serpentine_exp1.csv
       time_scale.enabled: false
-      lambda.c: 0.7
-      lyap.guarantee_c: 0.7
+      c: 0.7                         # lambda.c and lyap.guarantee_c
   tracking_unscaled:
     type: monitor.tracking_error
   tracking_scaled:

@@ -31,8 +31,7 @@ blocks:
     params:
       tracker/reference.file: orchards/lido_serpentine.csv
       tracker/time_scale.enabled: false
-      tracker/lambda.c: 0.7
-      tracker/lyap.guarantee_c: 0.7
+      c: 0.7                         # tracker/lambda.c and tracker/lyap.guarantee_c
       cbf.enabled: false
   tracking:
     type: monitor.tracking_error

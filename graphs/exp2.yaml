@@ -57,8 +57,7 @@ blocks:
     include: subsystems/shared_controller.yaml
     params:
       tracker/reference.file: orchards/lido_serpentine.csv
-      tracker/lambda.c: 0.7
-      tracker/lyap.guarantee_c: 0.7
+      c: 0.7                         # tracker/lambda.c and tracker/lyap.guarantee_c
       # No CBF in Exp 2 (Table I); its parameters as in exp2a.yaml, for the logged B, I, J.
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left, enabled: false}
   tracking:

@@ -58,8 +58,7 @@ blocks:
     include: subsystems/shared_controller.yaml
     params:
       tracker/reference.file: orchards/lido_serpentine.csv
-      tracker/lambda.c: 0.7
-      tracker/lyap.guarantee_c: 0.7
+      c: 0.7                         # tracker/lambda.c and tracker/lyap.guarantee_c
       # CBF tuned for the 2.7 m aisles (docs/paper.md, "Experiments", X2): K = 1 1/s, C = 0.2 instead of Table III's
       # 0.08 and 0.01, k_cbf r_max = 2 rad/s (a full stick), B_dot = 0.8 J while active.
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}

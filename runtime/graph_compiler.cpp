@@ -38,6 +38,13 @@ std::string names_of(const std::vector<Decl>& ports) {
   return s.empty() ? "none" : s;
 }
 
+template <class Decl>
+std::string nearest_port(const std::string& name, const std::vector<Decl>& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p.name);
+  return did_you_mean(nearest_names(name, names));
+}
+
 int index_of_input(const Declarations& d, const std::string& name) {
   for (std::size_t i = 0; i < d.inputs().size(); ++i)
     if (d.inputs()[i].name == name) return static_cast<int>(i);
@@ -182,9 +189,11 @@ void Compiler::instantiate() {
                                         [&](const ParamSpec& p) { return p.name == name; });
       if (!declared) {
         std::string list;
-        for (const auto& p : type->params) list += (list.empty() ? "" : ", ") + p.name;
+        std::vector<std::string> names;
+        for (const auto& p : type->params) list += (list.empty() ? "" : ", ") + p.name, names.push_back(p.name);
         sink_.error(value.loc, "block '" + b.name + "' (" + b.type + ") has no parameter '" + name +
-                                   "' (its parameters: " + (list.empty() ? "none" : list) + ")");
+                                   "' (its parameters: " + (list.empty() ? "none" : list) + ")" +
+                                   did_you_mean(nearest_names(name, names)));
         params_ok = false;
       }
     }
@@ -278,9 +287,7 @@ int Compiler::block_named(const std::string& name, const SourceLoc& loc) {
   if (it != index_.end()) return it->second;
   std::vector<std::string> names;
   for (const auto& entry : index_) names.push_back(entry.first);
-  const auto close = closest_matches(name, names, 1);
-  const std::string hint = close.empty() ? "" : " (did you mean '" + close.front() + "'?)";
-  sink_.error(loc, "the graph has no block '" + name + "'" + hint);
+  sink_.error(loc, "the graph has no block '" + name + "'" + did_you_mean(nearest_names(name, names)));
   return -1;
 }
 
@@ -297,7 +304,8 @@ void Compiler::connect() {
       const bool is_input = index_of_input(src.decl, w.from.port) >= 0;
       sink_.error(w.from.loc, "block '" + src.name + "' (" + src.type->name + ") has no output '" + w.from.port + "'" +
                                   (is_input ? " ('" + w.from.port + "' is an input; a wire starts at an output)" : "") +
-                                  "; its outputs: " + names_of(src.decl.outputs()));
+                                  "; its outputs: " + names_of(src.decl.outputs()) +
+                                  (is_input ? "" : nearest_port(w.from.port, src.decl.outputs())));
       continue;
     }
     const int in = index_of_input(dst.decl, w.to.port);
@@ -305,7 +313,8 @@ void Compiler::connect() {
       const bool is_output = index_of_output(dst.decl, w.to.port) >= 0;
       sink_.error(w.to.loc, "block '" + dst.name + "' (" + dst.type->name + ") has no input '" + w.to.port + "'" +
                                 (is_output ? " ('" + w.to.port + "' is an output; a wire ends at an input)" : "") +
-                                "; its inputs: " + names_of(dst.decl.inputs()));
+                                "; its inputs: " + names_of(dst.decl.inputs()) +
+                                (is_output ? "" : nearest_port(w.to.port, dst.decl.inputs())));
       continue;
     }
     const auto key = std::make_pair(to, in);
@@ -450,12 +459,16 @@ std::pair<int, int> CompiledGraph::resolve_output(const PortRef& given) const {
     }
   }
   const int b = find_block(ref.block);
-  if (b < 0) throw GraphError(ref.loc, "the graph has no block '" + ref.block + "'");
+  if (b < 0) {
+    std::vector<std::string> names;
+    for (const auto& block : blocks) names.push_back(block.name);
+    throw GraphError(ref.loc, "the graph has no block '" + ref.block + "'" + did_you_mean(nearest_names(ref.block, names)));
+  }
   const CompiledBlock& cb = blocks[b];
   const int o = index_of_output(cb.decl, ref.port);
   if (o < 0) {
     throw GraphError(ref.loc, "block '" + cb.name + "' (" + cb.type->name + ") has no output '" + ref.port +
-                                  "'; its outputs: " + names_of(cb.decl.outputs()));
+                                  "'; its outputs: " + names_of(cb.decl.outputs()) + nearest_port(ref.port, cb.decl.outputs()));
   }
   const int width = cb.out_width[o];
   const int begin = ref.sliced ? ref.begin : 0;

@@ -28,15 +28,13 @@ bool valid_name(const std::string& s) {
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/'; });
 }
 
-std::string keys_of(const std::map<std::string, std::vector<PortRef>>& m) {
+// "(it exports: a, b) (did you mean 'a'?)" for a name a subsystem does not export.
+template <class Map>
+std::string exports_hint(const std::string& name, const Map& m) {
   std::string s;
-  for (const auto& [k, v] : m) s += (s.empty() ? "" : ", ") + k;
-  return s.empty() ? "none" : s;
-}
-std::string keys_of(const std::map<std::string, PortRef>& m) {
-  std::string s;
-  for (const auto& [k, v] : m) s += (s.empty() ? "" : ", ") + k;
-  return s.empty() ? "none" : s;
+  std::vector<std::string> names;
+  for (const auto& [k, v] : m) s += (s.empty() ? "" : ", ") + k, names.push_back(k);
+  return " (it exports: " + (s.empty() ? std::string("none") : s) + ")" + did_you_mean(nearest_names(name, names));
 }
 
 }  // namespace
@@ -64,8 +62,10 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
     return;
   }
   static const std::set<std::string> top_keys = {"name", "description", "base", "remove", "clock", "solver", "seed",
-                                                 "blocks", "wires", "log", "metrics", "plots", "inputs", "outputs"};
-  static const std::set<std::string> sub_keys = {"name", "description", "blocks", "wires", "log", "inputs", "outputs"};
+                                                 "params", "blocks", "wires", "log", "metrics", "plots", "inputs",
+                                                 "outputs"};
+  static const std::set<std::string> sub_keys = {"name", "description", "params", "blocks", "wires", "log", "inputs",
+                                                 "outputs"};
   check_keys(root, file, top ? top_keys : sub_keys, top ? "a graph" : "a subsystem file (clock, solver, seed, metrics and plots belong to the top-level graph)");
 
   if (top) {
@@ -76,6 +76,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
       parse_settings(root["solver"], file, g_.solver, {"type", "method", "rtol", "atol", "max_step", "substeps"}, "solver");
     if (root["seed"]) g_.seed = ValueSpec{root["seed"], loc_of(root["seed"], file)};
   }
+  if (root["params"]) parse_params(root["params"], file, prefix);
   if (!root["blocks"]) {
     if (!top || !root["base"]) sink_.error(loc_of(root, file), "the graph has no 'blocks' map");
   } else {
@@ -86,6 +87,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
   if (top && root["metrics"]) parse_metrics(root["metrics"], file);
   if (top && root["plots"]) parse_plots(root["plots"], file, base_dir);
   if (exports != nullptr) parse_exports(root, file, prefix, *exports);
+  check_params_used(file, prefix);
 }
 
 std::optional<YAML::Node> Loader::read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what) {
@@ -168,11 +170,16 @@ void Loader::parse_blocks(const YAML::Node& blocks, const std::string& file, con
         sink_.error(loc_of(params, file), "'params' of block '" + name + "' must be a map, found " + yaml_type_name(params));
       } else {
         for (auto p = params.begin(); p != params.end(); ++p) {
-          b.params.emplace_back(p->first.Scalar(), ValueSpec{p->second, loc_of(p->second, file)});
+          const std::string param = p->first.Scalar();
+          b.params.emplace_back(param, ValueSpec{literal(p->second), loc_of(p->second, file)});
+          if (const auto ref = reference_in(p->second)) bind(b.name + "." + param, *ref, prefix, b.params.back().second.loc);
         }
       }
     }
-    if (const YAML::Node st = spec["sample_time"]) b.sample_time = ValueSpec{st, loc_of(st, file)};
+    if (const YAML::Node st = spec["sample_time"]) {
+      b.sample_time = ValueSpec{literal(st), loc_of(st, file)};
+      if (const auto ref = reference_in(st)) bind(b.name + ".sample_time", *ref, prefix, b.sample_time->loc);
+    }
     if (b.type.empty()) continue;
     g_.blocks.push_back(std::move(b));
   }
@@ -204,20 +211,27 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
   include_stack_.pop_back();
   instances_[prefix + name] = std::move(exports);
 
-  // Instance parameters: "inner_block.param: value" or "inner_block: {param: value}".
+  // Instance parameters: its declared parameters "name: value", or "inner_block.param: value" or
+  // "inner_block: {param: value}"; a value may be `$name`, a parameter of this file.
   if (const YAML::Node params = spec["params"]) {
     if (!params.IsMap()) {
-      sink_.error(loc_of(params, file), "'params' of subsystem '" + name + "' must be a map of 'block.param: value'");
+      sink_.error(loc_of(params, file), "'params' of subsystem '" + name + "' must be a map of 'parameter: value' or 'block.param: value'");
       return;
     }
+    const std::string instance = prefix + name;
     for (auto p = params.begin(); p != params.end(); ++p) {
       const std::string k = p->first.Scalar();
-      if (k.find('.') == std::string::npos && p->second.IsMap()) {
+      const ValueSpec value{p->second, loc_of(p->second, file)};
+      if (k.find('.') != std::string::npos) {
+        apply_override(inner_prefix + k, value, &prefix);
+      } else if (params_.count(instance + "." + k)) {
+        set_param(instance + "." + k, value, &prefix);
+      } else if (p->second.IsMap()) {
         for (auto q = p->second.begin(); q != p->second.end(); ++q) {
-          apply_override(inner_prefix + k + "." + q->first.Scalar(), {q->second, loc_of(q->second, file)});
+          apply_override(inner_prefix + k + "." + q->first.Scalar(), {q->second, loc_of(q->second, file)}, &prefix);
         }
       } else {
-        apply_override(inner_prefix + k, {p->second, loc_of(p->second, file)});
+        sink_.error(loc_of(p->first, file), unknown_target_message(instance + "." + k, instance, k));
       }
     }
   }
@@ -351,8 +365,8 @@ bool Loader::resolve_output(PortRef& ref, int depth) {
   if (inst == instances_.end()) return true;
   const auto exp = inst->second.outputs.find(ref.port);
   if (exp == inst->second.outputs.end()) {
-    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no output '" + ref.port + "' (it exports: " +
-                             keys_of(inst->second.outputs) + ")");
+    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no output '" + ref.port + "'" +
+                             exports_hint(ref.port, inst->second.outputs));
     return false;
   }
   PortRef inner = exp->second;
@@ -374,8 +388,8 @@ void Loader::resolve_input(const PortRef& ref, std::vector<PortRef>& out, int de
   }
   const auto exp = inst->second.inputs.find(ref.port);
   if (exp == inst->second.inputs.end()) {
-    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no input '" + ref.port + "' (it exports: " +
-                             keys_of(inst->second.inputs) + ")");
+    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no input '" + ref.port + "'" +
+                             exports_hint(ref.port, inst->second.inputs));
     return;
   }
   for (PortRef inner : exp->second) {
@@ -426,6 +440,7 @@ GraphSpec load_root(const YAML::Node& root, const std::string& file, const std::
   loader.load_top(root, file, base_dir);
   for (const auto& f : options.override_files) loader.apply_override_file(f);
   for (const auto& s : options.sets) loader.apply_set(s);
+  loader.resolve_params();
   sink.throw_if_any();
   if (g.name.empty()) g.name = fs::path(file).stem().string();
   return g;

@@ -1,7 +1,7 @@
 #pragma once
 // The graph loader's internals, shared by its source files: graph_loader.cpp (graph files, blocks, wires,
 // includes, logs, exports), graph_loader_variants.cpp (base: and remove:), graph_loader_outputs.cpp (metrics and
-// plots) and graph_loader_overrides.cpp (-p files and --set). The interface for users is graph_spec.h.
+// plots), graph_loader_overrides.cpp (-p files and --set) and graph_loader_params.cpp (subsystem parameters). The interface for users is graph_spec.h.
 
 #include <map>
 #include <optional>
@@ -13,6 +13,9 @@
 #include "runtime/yaml_util.h"
 
 namespace trellis::loading {
+
+// Replaces a value without writing through to the YAML it was copied from (see graph_loader_params.cpp).
+void replace_value(std::optional<ValueSpec>& into, const ValueSpec& value);
 
 // A subsystem instance's exported ports.
 struct Exports {
@@ -28,9 +31,12 @@ class Loader {
   // The graph file itself (with its base, if any), then the references to subsystem exports resolved.
   void load_top(const YAML::Node& root, const std::string& file, const std::string& base_dir);
 
-  void apply_override(const std::string& key, const ValueSpec& value);
+  // `scope`: the subsystem prefix a `$name` in the value refers to (the include's params:); none for -p and --set.
+  void apply_override(const std::string& key, const ValueSpec& value, const std::string* scope = nullptr);
   void apply_override_file(const std::string& path);
   void apply_set(const std::string& assignment);
+  // After every override: each `$name` takes its parameter's value, which is checked against a declared range.
+  void resolve_params();
 
  private:
   std::string text_of(const YAML::Node& n, const std::string& file, const char* what) {
@@ -86,6 +92,24 @@ class Loader {
   void parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
                       const std::set<std::string>& allowed, const std::string& where);
 
+  // Subsystem parameters (graph_loader_params.cpp). A path is "instance.name", or "name" at the top level.
+  static std::string param_path(const std::string& prefix, const std::string& name);
+  static std::optional<std::string> reference_in(const YAML::Node& value);
+  static YAML::Node literal(const YAML::Node& value);  // `$$text` -> "$text"; anything else as it is
+  void parse_params(const YAML::Node& params, const std::string& file, const std::string& prefix);
+  void check_params_used(const std::string& file, const std::string& prefix);
+  // Records that `target` ("block.param", "block.sample_time" or a parameter path) takes the value of parameter
+  // `name` of the unit at `prefix`; false (and an error) when there is no such parameter.
+  bool bind(const std::string& target, const std::string& name, const std::string& prefix, const SourceLoc& at);
+  std::string root_of(const std::string& key) const;
+  // Sets a parameter (the one it takes its value from, if it is bound) to a value or a `$name` of `scope`.
+  void set_param(const std::string& path, const ValueSpec& value, const std::string* scope);
+  std::vector<std::string> params_of(const std::string& prefix) const;  // declared names at one level
+  void erase_params(const std::string& name);
+  void check_param_range(const SubsystemParamSpec& p);
+  void check_param_declaration(const SubsystemParamSpec& p);
+  std::string unknown_target_message(const std::string& key, const std::string& block, const std::string& param);
+
   void resolve_exported_refs();
   bool resolve_output(PortRef& ref, int depth = 0);
   void resolve_input(const PortRef& ref, std::vector<PortRef>& out, int depth = 0);
@@ -94,6 +118,10 @@ class Loader {
   DiagnosticSink& sink_;
   std::vector<std::string> include_stack_;
   std::map<std::string, Exports> instances_;  // subsystem instance name -> its exported ports
+  std::map<std::string, SubsystemParamSpec> params_;  // parameter path -> its declaration and value
+  // "block.param", "block.sample_time" or a parameter path -> the parameter path it takes its value from.
+  std::map<std::string, std::string> bindings_;
+  std::set<std::string> used_params_;  // parameter paths some `$name` refers to
 };
 
 }  // namespace trellis::loading

@@ -1,5 +1,6 @@
-// Parameter overrides after loading: -p files and --set block.param=value (also clock.*, solver.*, log.period,
-// seed), each reported at the override's own file:line:column.
+// Parameter overrides after loading: -p files and --set block.param=value (also subsystem parameters
+// instance.param, clock.*, solver.*, log.period, seed), each reported at the override's own file:line:column.
+// The params of an include come here too, with the scope their `$name` values refer to.
 
 #include <filesystem>
 #include <fstream>
@@ -10,14 +11,29 @@
 namespace trellis::loading {
 namespace fs = std::filesystem;
 
-void Loader::apply_override(const std::string& key, const ValueSpec& value) {
+void Loader::apply_override(const std::string& key, const ValueSpec& value, const std::string* scope) {
+  // A subsystem parameter, or a block parameter one of them feeds (which sets that one: the blocks it feeds
+  // stay equal).
+  if (params_.count(key) || bindings_.count(key)) {
+    set_param(key, value, scope);
+    return;
+  }
+  if (reference_in(value.node) && scope == nullptr) {
+    sink_.error(value.loc, "'" + value.node.Scalar() + "' refers to a parameter of a graph file; -p files and --set give values");
+    return;
+  }
   if (key == "seed") {
     g_.seed = value;
     return;
   }
   const auto dot = key.rfind('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) {
-    sink_.error(value.loc, "an override names 'block.param' (or clock.*, solver.*, log.period, seed), found '" + key + "'");
+    std::vector<std::string> top;
+    for (const auto& [path, p] : params_) {
+      if (path.find_first_of("./") == std::string::npos) top.push_back(path);
+    }
+    sink_.error(value.loc, "an override names 'block.param', 'subsystem.param' or a parameter of the graph (or "
+                           "clock.*, solver.*, log.period, seed), found '" + key + "'" + did_you_mean(nearest_names(key, top)));
     return;
   }
   const std::string block = key.substr(0, dot);
@@ -39,24 +55,22 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value) {
   }
   BlockSpec* b = g_.find_block(block);
   if (b == nullptr) {
-    if (instances_.count(block)) {
-      sink_.error(value.loc, "'" + block + "' is a subsystem; name a block inside it, e.g. '" + block + "/<block>." + param + "'");
-    } else {
-      sink_.error(value.loc, "override of '" + key + "': the graph has no block '" + block + "'");
-    }
+    sink_.error(value.loc, unknown_target_message(key, block, param));
     return;
   }
+  const ValueSpec given{literal(value.node), value.loc};
+  if (const auto ref = reference_in(value.node)) bind(key, *ref, *scope, value.loc);
   if (param == "sample_time") {  // "--set controller/tracker/pose_in.sample_time=0.02"
-    b->sample_time = value;
+    replace_value(b->sample_time, given);
     return;
   }
   for (auto& [name, v] : b->params) {
     if (name == param) {
-      v = value;
+      v = given;
       return;
     }
   }
-  b->params.emplace_back(param, value);
+  b->params.emplace_back(param, given);
 }
 
 void Loader::apply_override_file(const std::string& path) {
@@ -71,7 +85,7 @@ void Loader::apply_override_file(const std::string& path) {
   }
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (key.find('.') == std::string::npos && key != "seed") {
+    if (key.find('.') == std::string::npos && key != "seed" && !params_.count(key)) {
       if (!it->second.IsMap()) {
         sink_.error(loc_of(it->first, path), "'" + key + "' needs a map of parameters, or write '" + key + ".param: value'");
         continue;

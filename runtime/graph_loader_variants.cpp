@@ -79,6 +79,7 @@ void Loader::erase_blocks(const std::string& name, bool keep_wires_to_name) {
   auto inside = [&](const std::string& block) { return block.rfind(inner, 0) == 0; };
   auto gone = [&](const PortRef& r) { return inside(r.block) || (!keep_wires_to_name && r.block == name); };
   std::erase_if(g_.blocks, [&](const BlockSpec& b) { return b.name == name || inside(b.name); });
+  erase_params(name);
   for (auto it = instances_.begin(); it != instances_.end();)
     it = it->first == name || inside(it->first) ? instances_.erase(it) : std::next(it);
   std::erase_if(g_.wires, [&](const WireSpec& w) { return gone(w.from) || gone(w.to); });

@@ -45,6 +45,23 @@ struct BlockSpec {
   SourceLoc type_loc;  // its type:
   std::vector<std::pair<std::string, ValueSpec>> params;  // in the order written; overrides replace in place
   std::optional<ValueSpec> sample_time;
+  // Parameter name (or "sample_time") -> the subsystem parameter whose value it takes ("controller.k_jx").
+  std::map<std::string, std::string> bound;
+};
+
+// A parameter a subsystem file (or the top-level graph) declares for its blocks to refer to as `$name`.
+// docs/yaml-reference.md, "Subsystem parameters".
+struct SubsystemParamSpec {
+  std::string path;  // "controller.k_jx", "controller/tracker.c"; the top-level graph's own: "k_jx"
+  std::optional<ValueSpec> value;          // the current value and where it was set; none: required, not set
+  std::optional<ValueSpec> default_value;  // as declared
+  std::string kind;                        // as declared ("" when not given)
+  std::optional<std::pair<double, double>> range;  // closed interval, as declared
+  std::string unit;
+  std::string doc;
+  std::string from;                // the outer parameter it takes its value from (`c: $c` in an include); ""
+  SourceLoc loc;                    // the declaration
+  std::vector<std::string> feeds;  // what takes its value: "controller/map.k_jx", "controller/tracker.c"
 };
 
 struct WireSpec {
@@ -108,10 +125,17 @@ struct GraphSpec {
   std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first
   // "instance.port" of every subsystem's exported output -> the internal output it names.
   std::map<std::string, PortRef> output_aliases;
+  std::vector<SubsystemParamSpec> parameters;  // every subsystem's declared parameters, outermost first
 
   const BlockSpec* find_block(const std::string& name) const;
   BlockSpec* find_block(const std::string& name);
 };
+
+// The names among `candidates` that `name` most likely meant, best first: those that end with it at a '/'
+// ("lyap" -> "controller/tracker/lyap"), else the closest by edit distance (of the whole name, then of its last
+// '/' component). did_you_mean() words them for a message: "" or " (did you mean 'a' or 'b'?)".
+std::vector<std::string> nearest_names(const std::string& name, const std::vector<std::string>& candidates);
+std::string did_you_mean(const std::vector<std::string>& names);
 
 struct LoadOptions {
   std::vector<std::string> override_files;  // YAML files of "block.param: value" (applied in order)

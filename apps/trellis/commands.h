@@ -32,5 +32,6 @@ int blocks_command(const Options& options);
 int draw_command(const Options& options);
 int deploy_command(const Options& options);
 int launch_command(const Options& options);  // apps/trellis/launch.cpp
+int params_command(const Options& options);  // apps/trellis/params_command.cpp
 
 }  // namespace trellis::cli

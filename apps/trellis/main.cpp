@@ -1,4 +1,4 @@
-// The trellis command line: run, check, blocks, draw.
+// The trellis command line: run, check, params, blocks, draw, deploy, launch.
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +20,8 @@ void usage(std::FILE* to) {
       "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's PNG plots\n"
       "      (DIR defaults to out/<graph name>)\n"
       "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
+      "  trellis params GRAPH.yaml [--set ...] [-p ...]  every tunable: override path, value, default, unit,\n"
+      "                                                 range and where it was set\n"
       "  trellis blocks [TYPE]                          list block types, or document one\n"
       "  trellis draw GRAPH.yaml [-o FILE.dot]          the diagram as Graphviz DOT\n"
       "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
   }
   if (command == "run") return run_command(options);
   if (command == "check") return check_command(options);
+  if (command == "params") return params_command(options);
   if (command == "blocks") return blocks_command(options);
   if (command == "draw") return draw_command(options);
   if (command == "launch") return launch_command(options);

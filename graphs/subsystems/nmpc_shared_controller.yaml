@@ -8,22 +8,37 @@
 # automatic part is the NMPC alone, u_a = u_nmpc (33 with u_o = 0), blended with the operator by (36)-(41).
 # `params: {cbf.enabled: true}` adds the CBF on top of the NMPC (not a configuration of the paper).
 #
-# Rate: discrete at 100 Hz, set by the three input samplers (tracker/pose_in, obstacles_in, stick_in), as in
-# shared_controller.yaml; control.nmpc inherits it (its prediction grid is T_s = 0.1 s; see nmpc_tracker.yaml).
+# Rate: discrete at 100 Hz, the parameter `sample_time` of the three input samplers (tracker/pose_in, obstacles_in,
+# stick_in), as in shared_controller.yaml; control.nmpc inherits it (its prediction grid is T_s = 0.1 s; see nmpc_tracker.yaml).
 # Inputs: pose [x, y, psi]; obstacles, 5 per obstacle [x, y, vx, vy, r_safe] (r_safe <= 0: empty slot; wire a
 # constant [0, 0, 0, 0, 0] when there are none); stick [u_joy, r_joy].
 # The waypoints are given by the including graph: params: {tracker/reference.waypoints: [[0, 0], [30, 0]]}.
 name: nmpc_shared_controller
 description: Shared controller of Fig. 3 with the NMPC (Sec. IV-E) as the automatic tracker (Exp 4).
+params:                        # set by the including graph: params: {c: 0.7}, or --set controller.k_jx=1.2
+  k_jx:
+    default: 1.5
+    unit: m/s
+    doc: "surge speed of a full pitch deflection, Eqs. (34), (36): the joystick map's and the blend's, always equal"
+  k_jpsi:
+    default: 2.0
+    unit: rad/s
+    doc: "yaw rate of a full roll deflection, Eqs. (35), (36): the joystick map's and the blend's, always equal"
+  sample_time:
+    default: 0.01
+    unit: s
+    kind: sample_time
+    doc: "the controller rate: the three input samplers (tracker/pose_in, obstacles_in, stick_in), F_c = 100 Hz"
 blocks:
   tracker:
     include: nmpc_tracker.yaml
+    params: {sample_time: $sample_time}
   obstacles_in:
     type: math.zero_order_hold
-    sample_time: 0.01
+    sample_time: $sample_time
   stick_in:
     type: math.zero_order_hold
-    sample_time: 0.01
+    sample_time: $sample_time
   cbf:                         # disabled: u_o = 0; kept for B, I, J and the clearance of Eq. (48)
     type: safety.cbf
     params: {K: 0.08, C: 0.01, k_cbf: 1.0, r_max: 1.0, rate_fraction: 0.5, turn_side: left, enabled: false}
@@ -32,10 +47,10 @@ blocks:
     params: {signs: "++"}
   map:
     type: shared.joystick_map
-    params: {k_jx: 1.5, k_jpsi: 2.0, clamp: true}
+    params: {k_jx: $k_jx, k_jpsi: $k_jpsi, clamp: true}
   blend:
     type: shared.blend
-    params: {k_s: 50.0, k_jx: 1.5, k_jpsi: 2.0, human_command: stick_velocity}
+    params: {k_s: 50.0, k_jx: $k_jx, k_jpsi: $k_jpsi, human_command: stick_velocity}
 wires:
   - tracker.pose_sampled -> cbf.pose
   - tracker.u_lambda -> cbf.u_c, automatic.u1

@@ -5,7 +5,7 @@
 # law (18). There is no lambda-scaling: the NMPC's input bounds play its part (Sec. VI-A6), so `lambda` is 1 and
 # `lambda_active` 0 (control.lambda with enabled: false, which still gives V of Eq. (20) for the same error).
 #
-# Rate: discrete at 100 Hz like lyapunov_tracker.yaml (pose_in); control.nmpc inherits it and shifts its warm
+# Rate: discrete at 100 Hz like lyapunov_tracker.yaml (the parameter `sample_time` of pose_in); control.nmpc inherits it and shifts its warm
 # start by 0.01 s per call. For the paper's 10 Hz call rate give the block a sample time, e.g. in the including
 # graph `params: {nmpc.sample_time: 0.1}` or `--set controller/tracker/nmpc.sample_time=0.1`; the output is held
 # between calls. The prediction grid T_s is the separate parameter `stage_period` (0.1 s, Table II's T_s).
@@ -16,10 +16,16 @@
 #   tracker: {include: subsystems/nmpc_tracker.yaml, params: {reference: {waypoints: [[0, 0], [30, 0]]}}}
 name: nmpc_tracker
 description: Reference, time scaling, body-frame error and the NMPC of Sec. IV-E (Eqs. (44)-(46), Table II).
+params:
+  sample_time:
+    default: 0.01
+    unit: s
+    kind: sample_time
+    doc: "the controller rate (the pose sampler; every other block inherits it), F_c = 100 Hz"
 blocks:
   pose_in:
     type: math.zero_order_hold
-    sample_time: 0.01          # the controller rate, F_c = 100 Hz
+    sample_time: $sample_time
   time_scale:
     type: reference.time_scale
     params: {a: 2.0, e_max: 4.0, eps_max: 1.25, mode: lead_aware, enabled: true}

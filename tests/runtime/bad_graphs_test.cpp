@@ -66,7 +66,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"wrong_sum_widths.yaml", "9:3", "inputs 'u1' (2 wide) and 'u2' (3 wide) of block 's'"},
         BadGraph{"width_checked_after_resolution.yaml", "7:3", "input 'obstacles' is 3 wide; expected 5 per obstacle"},
         BadGraph{"optional_width_from_nothing.yaml", "4:3",
-                 "output 'probe.echo' takes its width from the optional input 'probe.u', which is not connected"}));
+                 "output 'probe.echo' takes its width from the optional input 'probe.u', which is not connected"},
+        // Subsystem parameters: errors where the value or the name was written, with what it fed.
+        BadGraph{"unknown_subsystem_parameter.yaml", "7:14", "one of its parameters (k) (did you mean 'k'?)"},
+        BadGraph{"bad_subsystem_parameter_value.yaml", "7:17", "block 'scaled/twice' (math.gain): parameter 'k' = 'fast'"},
+        BadGraph{"undeclared_reference.yaml", "9:17", "'$gian' names no parameter of this file (declared in its 'params': gain) (did you mean 'gain'?)"},
+        BadGraph{"unused_parameter.yaml", "3:3", "parameter 'unused' is declared but nothing in the file refers to it"},
+        BadGraph{"parameter_out_of_range.yaml", "3:19", "parameter 'gain' = 5 is out of its range [0, 1] (it feeds k.k)"},
+        BadGraph{"parameter_range_contradicts_block.yaml", "3:3", "the range [-1, 2] of parameter 'k_jx' is not inside that of map.k_jx, (0, inf)"},
+        // Names that do not exist: the nearest one that does.
+        BadGraph{"block_named_inside_subsystem.yaml", "8:5", "the graph has no block 'twice' (did you mean 'scaled/twice'?)"},
+        BadGraph{"misspelt_port.yaml", "8:5", "has no output 'yy'; its outputs: y (did you mean 'y'?)"},
+        BadGraph{"misspelt_parameter.yaml", "5:21", "has no parameter 'valeu' (its parameters: value) (did you mean 'value'?)"}));
 
 TEST(BadGraph, OutOfRangeNamesTheFieldAndItsRange) {
   try {

@@ -77,6 +77,38 @@ TEST(Cli, DrawShowsSubsystemsAsClusters) {
   EXPECT_NE(r.output.find("\"first/twice\":o0 -> \"second/twice\":i0"), std::string::npos) << r.output;
 }
 
+TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
+  const Result r = trellis("params graphs/exp2a.yaml --set controller.k_jx=1.2");
+  EXPECT_EQ(r.status, 0) << r.output;
+  auto row = [&](const std::string& path) {
+    const auto at = r.output.find("\n  " + path + " ");
+    return at == std::string::npos ? std::string() : r.output.substr(at + 1, r.output.find('\n', at + 1) - at - 1);
+  };
+  // A subsystem parameter: value, default, unit, where it was set.
+  EXPECT_NE(row("controller.k_jx").find("1.2"), std::string::npos) << r.output;
+  EXPECT_NE(row("controller.k_jx").find("1.5"), std::string::npos);
+  EXPECT_NE(row("controller.k_jx").find("m/s"), std::string::npos);
+  EXPECT_NE(row("controller.k_jx").find("--set controller.k_jx=1.2"), std::string::npos);
+  EXPECT_NE(row("controller.c").find("graphs/exp2a.yaml:61:10"), std::string::npos) << row("controller.c");
+  // The block parameters it feeds say so; a block parameter left at its default lists the default and range.
+  EXPECT_NE(row("controller/blend.k_jx").find("<- controller.k_jx"), std::string::npos) << row("controller/blend.k_jx");
+  EXPECT_NE(row("controller/tracker/lyap.k_x").find("graphs/subsystems/lyapunov_tracker.yaml:"), std::string::npos)
+      << row("controller/tracker/lyap.k_x");
+  EXPECT_NE(row("stick.damping_ratio").find("(0, inf)"), std::string::npos) << row("stick.damping_ratio");
+  EXPECT_NE(row("stick.damping_ratio").find("default"), std::string::npos);
+  EXPECT_NE(row("controller/stick_in.sample_time").find("<- controller.sample_time"), std::string::npos);
+  // Graph settings.
+  EXPECT_NE(row("clock.duration").find("graphs/exp2a.yaml:"), std::string::npos) << row("clock.duration");
+  EXPECT_NE(row("solver.rtol").find("1e-06"), std::string::npos) << row("solver.rtol");
+}
+
+TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
+  const Result r = trellis("params graphs/exp2a.yaml --set lyap.k_x=0.8");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("the graph has no block 'lyap' (did you mean 'controller/tracker/lyap'?)"), std::string::npos)
+      << r.output;
+}
+
 TEST(Cli, UnknownCommandIsAUsageError) { EXPECT_EQ(trellis("fly").status, 1); }
 
 }  // namespace
