@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/graph_spec.h"
+#include "runtime/settings_reader.h"
 #include "runtime/yaml_util.h"
 
 namespace trellis::loading {
@@ -62,14 +63,7 @@ class Loader {
 
   void check_keys(const YAML::Node& map, const std::string& file, const std::set<std::string>& allowed,
                   const std::string& where) {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        sink_.error(loc_of(it->first, file), "unknown key '" + key + "' in " + where + " (expected one of: " + list + ")");
-      }
-    }
+    trellis::check_keys(map, file, allowed, where, sink_);
   }
 
   void parse_unit(const YAML::Node& root, const std::string& file, const std::string& base_dir,
