@@ -39,6 +39,7 @@ class DiagnosticSink {
  public:
   void error(SourceLoc where, std::string message) { diagnostics_.push_back({std::move(where), std::move(message)}); }
   bool empty() const { return diagnostics_.empty(); }
+  std::size_t size() const { return diagnostics_.size(); }
   void throw_if_any() const {
     if (!diagnostics_.empty()) throw GraphError(diagnostics_);
   }

@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "runtime/graph_loader.h"
+#include "runtime/input_file.h"
+#include "runtime/yaml_document.h"
 
 namespace trellis {
 namespace fs = std::filesystem;
@@ -91,19 +92,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
 }
 
 std::optional<YAML::Node> Loader::read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what) {
-  std::ifstream in(path);
-  if (!in) {
-    sink_.error(referenced_at, std::string("cannot read ") + what + " '" + path + "'");
-    return std::nullopt;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    return YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    sink_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-    return std::nullopt;
-  }
+  return load_yaml_file(path, referenced_at, what, sink_);
 }
 
 void Loader::parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
@@ -189,7 +178,10 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
                            const std::string& base_dir, const std::string& prefix) {
   check_keys(spec, file, {"include", "params", "doc"}, "subsystem '" + name + "'");
   const std::string rel = text_of(spec["include"], file, "the path of a graph file");
-  if (rel.empty()) return;
+  if (rel.empty()) {
+    if (spec["include"].IsScalar()) sink_.error(loc_of(spec["include"], file), "'include' names no file (empty path)");
+    return;
+  }
   const SourceLoc include_loc = loc_of(spec["include"], file);
   const fs::path path = fs::path(base_dir) / rel;
   const std::string key = file_key(path.string());
@@ -463,24 +455,19 @@ BlockSpec* GraphSpec::find_block(const std::string& n) {
 }
 
 GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw GraphError({path, 0, 0}, "cannot read graph file '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string why;
+  const std::optional<std::string> text = read_input_file(path, why);
+  if (!text) throw GraphError({path, 0, 0}, "cannot read graph file: " + why);
   const fs::path p(path);
-  return load_graph_text(text.str(), path, p.parent_path().string(), options);
+  return load_graph_text(*text, path, p.parent_path().string(), options);
 }
 
 GraphSpec load_graph_text(const std::string& text, const std::string& name, const std::string& base_dir,
                           const LoadOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw GraphError({name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-  }
   DiagnosticSink sink;
-  return load_root(root, name, base_dir.empty() ? "." : base_dir, options, sink);
+  const std::optional<YAML::Node> root = parse_yaml_document(text, name, sink);
+  sink.throw_if_any();
+  return load_root(*root, name, base_dir.empty() ? "." : base_dir, options, sink);
 }
 
 }  // namespace trellis

@@ -3,7 +3,6 @@
 // The params of an include come here too, with the scope their `$name` values refer to.
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "runtime/graph_loader.h"

@@ -18,7 +18,10 @@ namespace fs = std::filesystem;
 // The base's clock, solver and seed stay unless this file sets them.
 void Loader::load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
   const std::string rel = text_of(root["base"], file, "the path of the base graph");
-  if (rel.empty()) return;
+  if (rel.empty()) {
+    if (root["base"].IsScalar()) sink_.error(loc_of(root["base"], file), "'base' names no file (empty path)");
+    return;
+  }
   const SourceLoc at = loc_of(root["base"], file);
   const fs::path path = fs::path(base_dir) / rel;
   const std::string key = file_key(path.string());

@@ -2,8 +2,11 @@
 // line and column where the user must look.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "runtime/compiled_graph.h"
+#include "runtime/input_file.h"
 
 namespace trellis {
 namespace {
@@ -61,7 +64,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"slice_outside_port.yaml", "12:5", "'robot.pose[2:4]' is outside the port, which has 3 elements"},
         BadGraph{"fixed_sample_time.yaml", "8:18", "has a fixed sample time (continuous)"},
         BadGraph{"missing_export.yaml", "8:5", "subsystem 'scaled' exports no input 'input' (it exports: u)"},
-        BadGraph{"duplicate_block.yaml", "5:3", "block 'c' is defined twice"},
+        BadGraph{"second_document.yaml", "4:1", "a second YAML document ('---') begins here"},
+        BadGraph{"duplicate_top_key.yaml", "5:1", "key 'blocks' appears twice in this map (first at line 2)"},
+        BadGraph{"empty_include.yaml", "4:14", "'include' names no file (empty path)"},
+        BadGraph{"empty_base.yaml", "1:7", "'base' names no file (empty path)"},
+        BadGraph{"duplicate_block.yaml", "5:3", "key 'c' appears twice in this map (first at line 3)"},
         BadGraph{"wire_into_output.yaml", "8:5", "('y' is an output; a wire ends at an input)"},
         BadGraph{"wrong_sum_widths.yaml", "9:3", "inputs 'u1' (2 wide) and 'u2' (3 wide) of block 's'"},
         BadGraph{"width_checked_after_resolution.yaml", "7:3", "input 'obstacles' is 3 wide; expected 5 per obstacle"},
@@ -100,9 +107,45 @@ TEST(BadGraph, UnreadableFileIsReportedWithItsPath) {
     load_graph("tests/runtime/bad_graphs/does_not_exist.yaml");
     FAIL();
   } catch (const GraphError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot read graph file 'tests/runtime/bad_graphs/does_not_exist.yaml'"),
-              std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot read graph file: cannot open "
+                                         "'tests/runtime/bad_graphs/does_not_exist.yaml': No such file"),
+              std::string::npos)
+        << e.what();
   }
+}
+
+// Files are read only when they are regular files under the size limit: a device, a directory or a FIFO named as a
+// graph, include, base or -p file is refused at once by its type (a FIFO is never waited on).
+TEST(BadGraph, SpecialFilesAreRefusedByTheirType) {
+  const std::string fifo = "/tmp/trellis_bad_graph_fifo_" + std::to_string(::getpid());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/dev/zero", "'/dev/zero' is a character device, not a regular file"},
+      {"/dev/stdin", "not a regular file"},
+      {"tests/runtime", "'tests/runtime' is a directory, not a regular file"},
+      {fifo, "is a FIFO (pipe), not a regular file"}};
+  for (const auto& [path, expected] : cases) {
+    try {
+      load_graph(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const GraphError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+    try {
+      load_graph("tests/runtime/graphs/scaler.yaml", LoadOptions{.override_files = {path}});
+      ADD_FAILURE() << path << " was accepted as a parameter file";
+    } catch (const GraphError& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot read parameter file: "), std::string::npos) << e.what();
+    }
+  }
+  ::unlink(fifo.c_str());
+}
+
+TEST(BadGraph, AFileLargerThanTheLimitIsRefused) {
+  std::string why;
+  EXPECT_TRUE(read_input_file("tests/runtime/graphs/scaler.yaml", why, 100000).has_value()) << why;
+  EXPECT_FALSE(read_input_file("tests/runtime/graphs/scaler.yaml", why, 10).has_value());
+  EXPECT_NE(why.find("is larger than 10 bytes"), std::string::npos) << why;
 }
 
 TEST(BadGraph, ReportsEveryProblemAtOnce) {
