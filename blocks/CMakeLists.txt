@@ -1,5 +1,6 @@
 # The block library, in three layers:
-#   trellis_laws   the paper's laws and other block mathematics as pure functions (Eigen only, no runtime);
+#   trellis_laws   the paper's laws and other block mathematics as pure functions (Eigen and the parameter
+#                  declarations of runtime/param.h only, no scheduler);
 #   trellis_nmpc   the NMPC solver (blocks/controller/nmpc), also pure;
 #   trellis_blocks the thin block wrappers (files named *_block.cpp) that register with the runtime.
 # The wrappers are an OBJECT library so that their self-registration is never dropped by the linker.
@@ -41,6 +42,6 @@ foreach(lib trellis_laws trellis_nmpc trellis_blocks)
   if(lib STREQUAL "trellis_blocks")
     target_link_libraries(${lib} ${_link} trellis_runtime trellis_laws trellis_nmpc)
   else()
-    target_link_libraries(${lib} ${_link} Eigen3::Eigen yaml-cpp)
+    target_link_libraries(${lib} ${_link} trellis_params Eigen3::Eigen yaml-cpp)
   endif()
 endforeach()

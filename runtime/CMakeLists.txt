@@ -1,8 +1,15 @@
 # The runtime: block contract, parameters, registry, YAML graph loading and validation, scheduler,
 # integrators, logs and metrics.
+#
+# trellis_params is the parameter declarations alone (param.h, param_table.h): the paper's laws declare their
+# parameters with it and link it without the scheduler, YAML loading or solvers.
+add_library(trellis_params STATIC ${CMAKE_CURRENT_SOURCE_DIR}/param.cpp)
+target_link_libraries(trellis_params PUBLIC Eigen3::Eigen PRIVATE trellis_warnings)
+
 file(GLOB _runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM _runtime_sources ${CMAKE_CURRENT_SOURCE_DIR}/param.cpp)
 add_library(trellis_runtime STATIC ${_runtime_sources})
 target_link_libraries(trellis_runtime
-  PUBLIC Eigen3::Eigen yaml-cpp
+  PUBLIC trellis_params Eigen3::Eigen yaml-cpp
   PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint trellis_warnings)

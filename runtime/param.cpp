@@ -1,5 +1,6 @@
 #include "runtime/param.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -11,6 +12,16 @@ std::string number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.10g", v);
   return text;
+}
+
+constexpr std::size_t kShownElements = 8;  // longer lists are shortened
+constexpr std::size_t kShortenedTo = 3;
+
+// "[1, 2, 3]", with ", ..." after the first `shown` of `count` elements.
+std::string list_text(const double* v, std::size_t count, std::size_t shown) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < count && i < shown; ++i) text += (i ? ", " : "") + number(v[i]);
+  return text + (count > shown ? ", ...]" : "]");
 }
 
 bool string_kind(ParamKind k) { return k == ParamKind::Text || k == ParamKind::Choice || k == ParamKind::Path; }
@@ -29,13 +40,6 @@ const char* to_string(ParamKind kind) {
     case ParamKind::Path: return "path";
   }
   return "?";
-}
-
-bool Interval::contains(double v) const {
-  if (std::isnan(v)) return false;
-  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-  return true;
 }
 
 bool Interval::unbounded() const { return std::isinf(lo) && lo < 0 && std::isinf(hi) && hi > 0; }
@@ -81,6 +85,47 @@ std::string ParamSpec::describe_expected() const {
     }
   }
   return "?";
+}
+
+std::string flow_text(const ParamValue& value) {
+  struct Visitor {
+    std::string operator()(double v) const { return number(v); }
+    std::string operator()(std::int64_t v) const { return std::to_string(v); }
+    std::string operator()(bool v) const { return v ? "true" : "false"; }
+    std::string operator()(const std::string& v) const { return v.empty() ? "\"\"" : v; }
+    std::string operator()(const std::vector<double>& v) const {
+      if (v.size() <= kShownElements) return list_text(v.data(), v.size(), v.size());
+      return list_text(v.data(), v.size(), kShortenedTo) + " (" + std::to_string(v.size()) + " values)";
+    }
+    std::string operator()(const Eigen::MatrixXd& m) const {
+      const auto rows = static_cast<std::size_t>(m.rows());
+      const auto cols = static_cast<std::size_t>(m.cols());
+      const bool whole = rows * cols <= kShownElements;
+      const std::size_t shown_rows = whole ? rows : std::min<std::size_t>(rows, 1);
+      std::string text = "[";
+      for (std::size_t r = 0; r < shown_rows; ++r) {
+        const Eigen::RowVectorXd row = m.row(static_cast<Eigen::Index>(r));
+        text += (r ? ", " : "") + list_text(row.data(), cols, whole ? cols : kShortenedTo);
+      }
+      text += shown_rows < rows ? ", ...]" : "]";
+      if (!whole) text += " (" + std::to_string(rows) + " x " + std::to_string(cols) + ")";
+      return text;
+    }
+  };
+  return std::visit(Visitor{}, value);
+}
+
+std::string with_unit(double value, const std::string& unit) {
+  return unit.empty() ? number(value) : number(value) + " [" + unit + "]";
+}
+
+bool ParamSpec::admits(double v) const {
+  if (!std::isfinite(v) || !range.contains(v)) return false;
+  return kind != ParamKind::Integer || v == std::floor(v);
+}
+
+std::string ParamSpec::out_of_range(double v) const {
+  return "parameter '" + name + "' = " + number(v) + " is out of range: expected " + describe_expected();
 }
 
 namespace param {

@@ -1,8 +1,12 @@
 #pragma once
 // Typed block parameters: each has a kind, a unit, a default (or is required), a valid range and a doc string.
-// Blocks declare them in their registry entry; the loader checks every value from YAML or the command line
-// against the declaration before any block is built, and blocks read the checked values by name while they are
-// configured (never in the stepping loop).
+// This is the only parameter declaration of the project: blocks declare their parameters with it in their registry
+// entry, and the paper's laws declare the fields of their parameter structs with it (runtime/param_table.h). The
+// loader checks every value from YAML or the command line against the declaration before any block is built, and
+// blocks read the checked values by name while they are configured (never in the stepping loop).
+//
+// Declarations and checked values only: this header and param.cpp form the small library trellis_params, which
+// the laws link without the rest of the runtime (no scheduler, no YAML).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -19,26 +23,36 @@ namespace trellis {
 enum class ParamKind { Real, Integer, Boolean, Text, Choice, Vector, Matrix, Path };
 const char* to_string(ParamKind kind);
 
-// A numeric interval, possibly open or unbounded at either end.
+// A numeric interval, possibly open or unbounded at either end. Values are finite wherever a parameter is
+// checked, so an infinite end means "no bound".
 struct Interval {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
 
-  static Interval any() { return {}; }
-  static Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
-  static Interval above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
-  static Interval at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
-  static Interval at_most(double hi) { return {-std::numeric_limits<double>::infinity(), hi, false, false}; }
+  static constexpr Interval any() { return {}; }
+  static constexpr Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static constexpr Interval above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Interval at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+  static constexpr Interval at_most(double hi) { return {-std::numeric_limits<double>::infinity(), hi, false, false}; }
 
-  bool contains(double v) const;
+  // False for NaN.
+  constexpr bool contains(double v) const {
+    const bool above_lo = lo_open ? v > lo : v >= lo;
+    const bool below_hi = hi_open ? v < hi : v <= hi;
+    return above_lo && below_hi;
+  }
   bool unbounded() const;
-  std::string str() const;  // "(0, inf)", "[0, 1]", "any real"
+  std::string str() const;  // "(0, inf)", "[0, 1]", "any finite value"
 };
 
 // A matrix parameter is row-major in YAML (a list of rows); Eigen's default storage does not matter to users.
 using ParamValue = std::variant<double, std::int64_t, bool, std::string, std::vector<double>, Eigen::MatrixXd>;
+
+// A value as YAML flow text, for `trellis blocks` and messages: 0.08, true, left, "" (empty text), [0, 0],
+// [[0, 1], [2, 3]]. Lists of more than 8 numbers are shortened with their size: [10, 0, 0, ...] (12 values).
+std::string flow_text(const ParamValue& value);
 
 struct ParamSpec {
   std::string name;
@@ -66,6 +80,13 @@ struct ParamSpec {
 
   bool is_required() const { return !default_value.has_value(); }
   std::string describe_expected() const;  // "a real number in (0, inf) [1/s]", "one of: left, right", ...
+
+  // Real and Integer (and each element of Vector and Matrix): whether `v` is a value this parameter accepts
+  // (finite, in range, and whole for an Integer), and the message that says it is not. Every range check of a
+  // number goes through these two, so a value from YAML and a field of a law's struct set in C++ get the same
+  // words: "parameter 'k_x' = -1 is out of range: expected a real number in (0, inf) [1/s]".
+  bool admits(double v) const;
+  std::string out_of_range(double v) const;
 };
 
 namespace param {
@@ -80,8 +101,9 @@ ParamSpec matrix(std::string name, Eigen::MatrixXd fallback, std::string unit, s
 ParamSpec path(std::string name, std::string fallback, std::string doc);
 }  // namespace param
 
-// Thrown by a block while it is configured, for checks that involve several parameters or external files.
-// The loader reports it at the location where `param` was written (or at the block, when empty).
+// A parameter that is not right: thrown by a block while it is configured, for checks that involve several
+// parameters or external files, and returned by check_params() (runtime/param_table.h) for a law's struct. The
+// loader reports it at the location where `param` was written (or at the block, when empty).
 class ParamError : public std::runtime_error {
  public:
   ParamError(std::string param, const std::string& message) : std::runtime_error(message), param_(std::move(param)) {}
@@ -90,6 +112,10 @@ class ParamError : public std::runtime_error {
  private:
   std::string param_;
 };
+using ParamErrors = std::vector<ParamError>;
+
+// "3 [m]" (or "3" without a unit): a number as the parameter messages show it.
+std::string with_unit(double value, const std::string& unit);
 
 // The checked values of one block's parameters, defaults filled in.
 class Params {

@@ -26,10 +26,8 @@ std::string shown(const YAML::Node& n) {
 }
 
 bool check_range(const ParamSpec& spec, double v, std::string& why) {
-  if (spec.range.contains(v)) return true;
-  char text[64];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  why = "parameter '" + spec.name + "' = " + text + " is out of range: expected " + spec.describe_expected();
+  if (spec.admits(v)) return true;
+  why = spec.out_of_range(v);
   return false;
 }
 

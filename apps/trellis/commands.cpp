@@ -95,10 +95,10 @@ int blocks_command(const Options& o) {
       return kUsage;
     }
     std::printf("%s\n  %s\n\n  %s\n\nparameters:\n", t->name.c_str(), t->summary.c_str(), t->doc.c_str());
+    // Name, then "default VALUE" (or "required") and what a value must be, then the doc.
     for (const ParamSpec& p : t->params) {
-      std::string fallback = p.is_required() ? "required" : "";
-      std::printf("  %-18s %s%s\n", p.name.c_str(), p.describe_expected().c_str(),
-                  p.is_required() ? " (required)" : "");
+      const std::string fallback = p.is_required() ? "required" : "default " + flow_text(*p.default_value);
+      std::printf("  %-18s %s; %s\n", p.name.c_str(), fallback.c_str(), p.describe_expected().c_str());
       if (!p.doc.empty()) std::printf("  %-18s %s\n", "", p.doc.c_str());
     }
     // Ports can depend on parameters: show those of the default configuration.

@@ -1,7 +1,11 @@
 // Plain value types shared by the laws. SI units; frames as in the paper's Fig. 2 (X forward, Y left, Z up).
 #pragma once
 
+#include <limits>
+
 namespace trellis::laws {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Planar pose of the robot or of the reference, Eq. (3)/(4): position [m], heading psi [rad] about Z up.
 struct Pose2 {

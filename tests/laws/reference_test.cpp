@@ -140,8 +140,10 @@ TEST(ReferenceLaw, RejectsBadWaypoints) {
   }
   const std::vector<Waypoint> nan{{0, 0}, {std::nan(""), 0}};
   EXPECT_THROW(WaypointReference(nan, ReferencePathParams{}), std::invalid_argument);
-  const std::vector<Waypoint> ok{{0, 0}, {1, 0}};
-  EXPECT_THROW(WaypointReference(ok, ReferencePathParams{-1.0}), std::invalid_argument);
+  // A bad u_d is the declaration's to reject (the loader for a graph, check_params for a struct set by hand).
+  const ParamErrors bad_speed = check_params(ReferencePathParams{-1.0});
+  ASSERT_EQ(bad_speed.size(), 1u);
+  EXPECT_EQ(bad_speed[0].param(), "u_d");
 }
 
 }  // namespace

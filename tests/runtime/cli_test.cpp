@@ -70,6 +70,20 @@ TEST(Cli, BlocksListsAndDocumentsTypes) {
   EXPECT_EQ(trellis("blocks no.such").status, 1);
 }
 
+// Each parameter with its default (Table III's K for the CBF), kind, range, unit and doc.
+TEST(Cli, BlocksShowsEachParametersDefault) {
+  const Result doc = trellis("blocks safety.cbf");
+  EXPECT_EQ(doc.status, 0);
+  EXPECT_NE(doc.output.find("  K                  default 0.08; a real number in [0, inf) [1/s]\n"
+                            "                     barrier growth constant of J = K B + C, Eq. (31)"),
+            std::string::npos)
+      << doc.output;
+  EXPECT_NE(doc.output.find("turn_side          default left; one of: left, right"), std::string::npos) << doc.output;
+  const Result waypoints = trellis("blocks reference.waypoints");
+  EXPECT_NE(waypoints.output.find("offset             default [0, 0]; a list of 2 real numbers [m]"), std::string::npos)
+      << waypoints.output;
+}
+
 TEST(Cli, DrawShowsSubsystemsAsClusters) {
   const Result r = trellis("draw tests/runtime/graphs/with_subsystem.yaml");
   EXPECT_EQ(r.status, 0) << r.output;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "blocks/controller/reference/time_scaling.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -19,9 +19,9 @@ class TimeScaleBlock final : public Block {
         reference_frame_(p.text("frame") == "reference"),
         h0_(p.real("h0")),
         tolerance_(p.real("active_tolerance")) {
-    wrappers::read_real_params(p, laws::kTimeScalingFields, params_);
+    read_fields(p, params_);
     params_.mode = p.text("mode") == "printed" ? laws::SpeedUpMode::printed : laws::SpeedUpMode::lead_aware;
-    wrappers::throw_if_invalid(params_);
+    throw_first(params_.validate());
     error_ = d.input("error", 3, "body-frame tracking error [x~_b (m), y~_b (m), psi~_b (rad)] of Eq. (7)",
                      Feedthrough::None);
     h_ = d.output("h", 1, "time parameter h_k of Eq. (42) [s]; never decreases");
@@ -80,7 +80,7 @@ class TimeScaleBlock final : public Block {
 
 BlockType time_scale_type() {
   std::vector<ParamSpec> params;
-  wrappers::append_real_params(params, laws::kTimeScalingFields);
+  append_param_specs<laws::TimeScalingParams>(params);
   params.push_back(param::choice("mode", "lead_aware", {"lead_aware", "printed"},
                                  "lead_aware: Eq. (43) while the reference is ahead, speed-up to eps_max while the "
                                  "robot is ahead (open point 5); printed: Eq. (43) of ||e|| everywhere"));

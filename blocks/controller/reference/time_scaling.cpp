@@ -4,15 +4,24 @@
 
 namespace trellis::laws {
 
+const ParamTable<TimeScalingParams>& TimeScalingParams::param_table() {
+  static const ParamTable<TimeScalingParams> table{
+      real_field(&TimeScalingParams::a, "a", "m", Interval::at_least(0), "activation error a of Eq. (43)"),
+      real_field(&TimeScalingParams::e_max, "e_max", "m", Interval::above(0),
+                 "error ||e||_max at which the reference stops; > a"),
+      real_field(&TimeScalingParams::eps_max, "eps_max", "", Interval::at_least(1), "largest speed-up factor"),
+  };
+  return table;
+}
+
 ParamErrors TimeScalingParams::validate() const {
   ParamErrors errors;
-  check_fields(*this, kTimeScalingFields, errors);
   if (!(e_max > a)) {
-    errors.push_back({"e_max", "e_max must be greater than a (e_max = " + describe_value(e_max, "m") +
-                                   ", a = " + describe_value(a, "m") + ")"});
+    errors.emplace_back("e_max", "e_max must be greater than a (e_max = " + with_unit(e_max, "m") + ", a = " +
+                                     with_unit(a, "m") + ")");
   }
   if (mode != SpeedUpMode::printed && mode != SpeedUpMode::lead_aware) {
-    errors.push_back({"mode", "mode must be printed or lead_aware"});
+    errors.emplace_back("mode", "mode must be printed or lead_aware");
   }
   return errors;
 }

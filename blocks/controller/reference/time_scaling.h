@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/controller/tracking/body_error.h"
 #include "blocks/controller/tracking/lyapunov.h"
 
@@ -24,14 +24,9 @@ struct TimeScalingParams {
   double eps_max = 1.25;  // largest speed-up factor (lead_aware) [-], valid [1, inf); 1 disables speed-up.
   SpeedUpMode mode = SpeedUpMode::lead_aware;
 
-  ParamErrors validate() const;
+  static const ParamTable<TimeScalingParams>& param_table();  // every field's declaration (runtime/param_table.h)
+  ParamErrors validate() const;  // the cross-field checks
 };
-
-inline constexpr std::array<FieldSpec<TimeScalingParams>, 3> kTimeScalingFields{{
-    {"a", "m", &TimeScalingParams::a, Interval::non_negative(), "activation error a of Eq. (43)"},
-    {"e_max", "m", &TimeScalingParams::e_max, Interval::positive(), "error ||e||_max at which the reference stops; > a"},
-    {"eps_max", "", &TimeScalingParams::eps_max, Interval::at_least(1.0), "largest speed-up factor"},
-}};
 
 // Eq. (43): epsilon = 1/2 + 1/2 tanh(s (rho - ||e||)), rho = a + (||e||_max - a) / 2, s = 3 / (rho - a).
 // In (0, 1); Fig. 4: epsilon(rho) = 1/2, epsilon(a) = 1/2 + tanh(3)/2, epsilon(e_max) = 1/2 - tanh(3)/2.

@@ -7,7 +7,7 @@
 
 #include "blocks/controller/reference/waypoint_csv.h"
 #include "blocks/controller/reference/waypoint_reference.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/param.h"
 
 namespace trellis::wrappers {
@@ -22,7 +22,7 @@ inline std::vector<ParamSpec> waypoint_reference_params() {
                               "give this or 'waypoints'"),
       param::vector("offset", {0.0, 0.0}, "m", "[dx, dy] added to every waypoint (Exp 1 starts the reference at (0, 10))")
           .size(2)};
-  append_real_params(params, laws::kReferencePathFields);
+  append_param_specs<laws::ReferencePathParams>(params);
   return params;
 }
 
@@ -55,8 +55,7 @@ inline std::vector<laws::Waypoint> waypoints_of(const Params& p) {
 
 inline laws::WaypointReference reference_of(const Params& p) {
   laws::ReferencePathParams path;
-  read_real_params(p, laws::kReferencePathFields, path);
-  throw_if_invalid(path);
+  read_fields(p, path);
   const std::vector<laws::Waypoint> points = waypoints_of(p);
   try {
     return laws::WaypointReference(points, path);

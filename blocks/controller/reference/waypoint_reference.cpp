@@ -9,10 +9,11 @@
 
 namespace trellis::laws {
 
-ParamErrors ReferencePathParams::validate() const {
-  ParamErrors errors;
-  check_fields(*this, kReferencePathFields, errors);
-  return errors;
+const ParamTable<ReferencePathParams>& ReferencePathParams::param_table() {
+  static const ParamTable<ReferencePathParams> table{
+      real_field(&ReferencePathParams::u_d, "u_d", "m/s", Interval::above(0), "desired surge speed along the path"),
+  };
+  return table;
 }
 
 namespace {
@@ -59,10 +60,6 @@ constexpr std::array<double, 5> kGlWeights{0.5688888888888889, 0.478628670499366
 
 WaypointReference::WaypointReference(std::span<const Waypoint> waypoints, const ReferencePathParams& params)
     : u_d_(params.u_d) {
-  const ParamErrors errors = params.validate();
-  if (!errors.empty()) {
-    throw std::invalid_argument("reference path: " + errors.front().message);
-  }
   if (waypoints.size() < 2) {
     throw std::invalid_argument("reference path: needs at least 2 waypoints, got " +
                                 std::to_string(waypoints.size()));

@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 
 namespace trellis::laws {
@@ -27,12 +27,8 @@ struct Waypoint {
 
 struct ReferencePathParams {
   double u_d = 0.7;  // desired surge speed [m/s], Table III, valid (0, inf)
-  ParamErrors validate() const;
+  static const ParamTable<ReferencePathParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<ReferencePathParams>, 1> kReferencePathFields{{
-    {"u_d", "m/s", &ReferencePathParams::u_d, Interval::positive(), "desired surge speed along the path"},
-}};
 
 struct ReferenceSample {
   Pose2 pose;              // x_d, y_d [m], psi_d [rad] in (-pi, pi]
@@ -45,8 +41,9 @@ struct ReferenceSample {
 
 class WaypointReference {
  public:
-  // Throws std::invalid_argument for fewer than 2 waypoints, non-finite coordinates, coinciding consecutive
-  // waypoints, or invalid params (message names the waypoint index or field).
+  // Throws std::invalid_argument for fewer than 2 waypoints, non-finite coordinates or coinciding consecutive
+  // waypoints (the message names the waypoint index).
+  // @pre check_params(params) is empty: the loader checks a graph's u_d, code that sets it by hand checks it.
   WaypointReference(std::span<const Waypoint> waypoints, const ReferencePathParams& params);
 
   // The reference at time parameter h [s] (Eq. (42)): arc length s = u_d h.

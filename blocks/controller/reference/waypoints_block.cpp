@@ -8,7 +8,7 @@
 
 #include "blocks/controller/reference/waypoint_block_params.h"
 #include "blocks/controller/reference/waypoint_reference.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {

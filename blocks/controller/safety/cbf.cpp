@@ -5,11 +5,26 @@
 
 namespace trellis::laws {
 
+const ParamTable<CbfParams>& CbfParams::param_table() {
+  static const ParamTable<CbfParams> table{
+      real_field(&CbfParams::K, "K", "1/s", Interval::at_least(0), "barrier growth constant of J = K B + C, Eq. (31)"),
+      real_field(&CbfParams::C, "C", "1/(m^2 s)", Interval::at_least(0),
+                 "relaxation constant of J = K B + C, Eq. (31)"),
+      real_field(&CbfParams::k_cbf, "k_cbf", "", Interval::at_least(0), "turning gain of Eq. (32)"),
+      real_field(&CbfParams::r_max, "r_max", "rad/s", Interval::above(0),
+                 "yaw-rate scale of the turning term, Eq. (32)"),
+      real_field(&CbfParams::q_floor, "q_floor", "m^2", Interval::above(0), "floor on q_i inside a safe circle"),
+      real_field(&CbfParams::lgb_floor, "lgb_floor", "1/m^3", Interval::above(0), "floor on |L_gB_0| in Eq. (32)"),
+      real_field(&CbfParams::rate_fraction, "rate_fraction", "", Interval::closed(0, 1),
+                 "B_dot = rate_fraction * J while active (0: the printed B_dot = 0)"),
+  };
+  return table;
+}
+
 ParamErrors CbfParams::validate() const {
   ParamErrors errors;
-  check_fields(*this, kCbfFields, errors);
   if (preferred_side != TurnSide::left && preferred_side != TurnSide::right) {
-    errors.push_back({"preferred_side", "preferred_side must be left or right"});
+    errors.emplace_back("preferred_side", "preferred_side must be left or right");
   }
   return errors;
 }

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstddef>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 
 namespace trellis::laws {
@@ -55,19 +55,9 @@ struct CbfParams {
                                // deadlocks against the tracking law; docs/paper.md.
   TurnSide preferred_side = TurnSide::left;
 
-  ParamErrors validate() const;
+  static const ParamTable<CbfParams>& param_table();  // every field's declaration (runtime/param_table.h)
+  ParamErrors validate() const;  // preferred_side is one of the enum's values
 };
-
-inline constexpr std::array<FieldSpec<CbfParams>, 7> kCbfFields{{
-    {"K", "1/s", &CbfParams::K, Interval::non_negative(), "barrier growth constant of J = K B + C, Eq. (31)"},
-    {"C", "1/(m^2 s)", &CbfParams::C, Interval::non_negative(), "relaxation constant of J = K B + C, Eq. (31)"},
-    {"k_cbf", "", &CbfParams::k_cbf, Interval::non_negative(), "turning gain of Eq. (32)"},
-    {"r_max", "rad/s", &CbfParams::r_max, Interval::positive(), "yaw-rate scale of the turning term, Eq. (32)"},
-    {"q_floor", "m^2", &CbfParams::q_floor, Interval::positive(), "floor on q_i inside a safe circle"},
-    {"lgb_floor", "1/m^3", &CbfParams::lgb_floor, Interval::positive(), "floor on |L_gB_0| in Eq. (32)"},
-    {"rate_fraction", "", &CbfParams::rate_fraction, Interval::closed(0.0, 1.0),
-     "B_dot = rate_fraction * J while active (0: the printed B_dot = 0)"},
-}};
 
 // The barrier and its derivatives at one pose and time.
 struct BarrierState {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "blocks/controller/safety/cbf.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -20,9 +20,9 @@ constexpr int kObstacleFields = 5;  // [x, y, vx, vy, r_safe]
 class CbfBlock final : public Block {
  public:
   CbfBlock(const Params& p, Declarations& d) : enabled_(p.boolean("enabled")) {
-    wrappers::read_real_params(p, laws::kCbfFields, params_);
+    read_fields(p, params_);
     params_.preferred_side = p.text("turn_side") == "right" ? laws::TurnSide::right : laws::TurnSide::left;
-    wrappers::throw_if_invalid(params_);
+    throw_first(params_.validate());
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)]");
     u_c_ = d.input("u_c", 2, "tracking command [u (m/s), r (rad/s)] the barrier judges (u_lambda)");
     obstacles_ = d.input("obstacles", kInheritedWidth,
@@ -91,7 +91,7 @@ class CbfBlock final : public Block {
 
 BlockType cbf_type() {
   std::vector<ParamSpec> params;
-  wrappers::append_real_params(params, laws::kCbfFields);
+  append_param_specs<laws::CbfParams>(params);
   params.push_back(param::choice("turn_side", "left", {"left", "right"},
                                  "side the avoidance turns to while approaching: left = counter-clockwise seen from "
                                  "above, whatever the frame convention (the paper's default; docs/paper.md D6)"));

@@ -4,12 +4,20 @@
 
 namespace trellis::laws {
 
+const ParamTable<HumanInputParams>& HumanInputParams::param_table() {
+  static const ParamTable<HumanInputParams> table{
+      real_field(&HumanInputParams::k_hx, "k_hx", "m/s", Interval::above(0), "human surge gain, Eq. (36)"),
+      real_field(&HumanInputParams::k_hpsi, "k_hpsi", "rad/s", Interval::above(0), "human yaw-rate gain, Eq. (36)"),
+      real_field(&HumanInputParams::k_s, "k_s", "", Interval::above(0), "spring constant of Eqs. (37), (38)"),
+  };
+  return table;
+}
+
 ParamErrors HumanInputParams::validate() const {
   ParamErrors errors;
-  check_fields(*this, kHumanInputFields, errors);
   if (mode != HumanInputMode::stick_velocity && mode != HumanInputMode::stick_velocity_human_gains &&
       mode != HumanInputMode::printed_error) {
-    errors.push_back({"mode", "mode must be stick_velocity, stick_velocity_human_gains or printed_error"});
+    errors.emplace_back("mode", "mode must be stick_velocity, stick_velocity_human_gains or printed_error");
   }
   return errors;
 }

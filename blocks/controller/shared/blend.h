@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/shared/joystick_map.h"
 
@@ -28,14 +28,9 @@ struct HumanInputParams {
   double k_s = 5.0;     // spring constant of the intent storage functions (37), (38) [-], valid (0, inf)
   HumanInputMode mode = HumanInputMode::stick_velocity;
 
-  ParamErrors validate() const;
+  static const ParamTable<HumanInputParams>& param_table();  // every field's declaration (runtime/param_table.h)
+  ParamErrors validate() const;  // the cross-field checks
 };
-
-inline constexpr std::array<FieldSpec<HumanInputParams>, 3> kHumanInputFields{{
-    {"k_hx", "m/s", &HumanInputParams::k_hx, Interval::positive(), "human surge gain, Eq. (36)"},
-    {"k_hpsi", "rad/s", &HumanInputParams::k_hpsi, Interval::positive(), "human yaw-rate gain, Eq. (36)"},
-    {"k_s", "", &HumanInputParams::k_s, Interval::positive(), "spring constant of Eqs. (37), (38)"},
-}};
 
 struct HumanIntent {
   double x_h = 0.0;     // x~_h = u_m - u_joy [-]

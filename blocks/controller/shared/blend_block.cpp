@@ -2,7 +2,7 @@
 // blend of human and automatic input, Eqs. (39)-(41); default k_s: docs/paper.md D17.
 
 #include "blocks/controller/shared/blend.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -19,11 +19,10 @@ laws::HumanInputMode mode_of(const std::string& s) {
 class BlendBlock final : public Block {
  public:
   BlendBlock(const Params& p, Declarations& d) {
-    wrappers::read_real_params(p, laws::kHumanInputFields, human_);
+    read_fields(p, human_);
     human_.mode = mode_of(p.text("human_command"));
-    wrappers::read_real_params(p, laws::kJoystickMapFields, map_);
-    wrappers::throw_if_invalid(human_);
-    wrappers::throw_if_invalid(map_);
+    read_fields(p, map_);
+    throw_first(human_.validate());
     mapped_ = d.input("mapped", 2, "force-feedback target [u_m, r_m] of Eqs. (34)-(35)");
     stick_ = d.input("stick", 2, "measured stick position [u_joy, r_joy]");
     u_a_ = d.input("u_a", 2, "automatic command [u (m/s), r (rad/s)], Eq. (33)");
@@ -56,8 +55,8 @@ BlockType blend_type() {
   std::vector<ParamSpec> params;
   laws::HumanInputParams defaults;
   defaults.k_s = kDefaultKs;
-  wrappers::append_real_params(params, laws::kHumanInputFields, defaults);
-  wrappers::append_real_params(params, laws::kJoystickMapFields);
+  append_param_specs(params, defaults);
+  append_param_specs<laws::JoystickMapParams>(params);
   params.push_back(param::choice(
       "human_command", "stick_velocity", {"stick_velocity", "stick_velocity_human_gains", "printed_error"},
       "what u_h of Eq. (36) is: stick_velocity = [k_jx u_joy, k_jpsi r_joy], the velocity the stick position stands "

@@ -4,10 +4,13 @@
 
 namespace trellis::laws {
 
-ParamErrors JoystickMapParams::validate() const {
-  ParamErrors errors;
-  check_fields(*this, kJoystickMapFields, errors);
-  return errors;
+const ParamTable<JoystickMapParams>& JoystickMapParams::param_table() {
+  static const ParamTable<JoystickMapParams> table{
+      real_field(&JoystickMapParams::k_jx, "k_jx", "m/s", Interval::above(0), "surge speed of a full pitch deflection"),
+      real_field(&JoystickMapParams::k_jpsi, "k_jpsi", "rad/s", Interval::above(0),
+                 "yaw rate of a full roll deflection"),
+  };
+  return table;
 }
 
 // Eqs. (34), (35)

@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 
 namespace trellis::laws {
@@ -20,13 +20,8 @@ struct JoystickMapParams {
   double k_jpsi = 2.0;  // yaw rate at full roll [rad/s], valid (0, inf)
   bool clamp = true;    // clamp u_m, r_m to [-1, 1] (docs/paper.md: why this is the default)
 
-  ParamErrors validate() const;
+  static const ParamTable<JoystickMapParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<JoystickMapParams>, 2> kJoystickMapFields{{
-    {"k_jx", "m/s", &JoystickMapParams::k_jx, Interval::positive(), "surge speed of a full pitch deflection"},
-    {"k_jpsi", "rad/s", &JoystickMapParams::k_jpsi, Interval::positive(), "yaw rate of a full roll deflection"},
-}};
 
 struct MappedCommand {
   StickPosition target;    // (u_m, r_m)

@@ -1,7 +1,7 @@
 // shared.joystick_map: the automatic command mapped onto the normalised joystick axes, Eqs. (34)-(35) (D11).
 
 #include "blocks/controller/shared/joystick_map.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -10,9 +10,8 @@ namespace {
 class JoystickMapBlock final : public Block {
  public:
   JoystickMapBlock(const Params& p, Declarations& d) {
-    wrappers::read_real_params(p, laws::kJoystickMapFields, params_);
+    read_fields(p, params_);
     params_.clamp = p.boolean("clamp");
-    wrappers::throw_if_invalid(params_);
     u_a_ = d.input("u_a", 2, "automatic command [u (m/s), r (rad/s)], Eq. (33)");
     mapped_ = d.output("mapped", 2, "[u_m, r_m] = [u / k_jx, r / k_jpsi] (normalised, [-1, 1] when clamped): the "
                                     "force-feedback target of the stick");
@@ -34,7 +33,7 @@ class JoystickMapBlock final : public Block {
 
 BlockType joystick_map_type() {
   std::vector<ParamSpec> params;
-  wrappers::append_real_params(params, laws::kJoystickMapFields);
+  append_param_specs<laws::JoystickMapParams>(params);
   params.push_back(param::boolean("clamp", true,
                                   "clamp u_m, r_m to [-1, 1], where the stick's end stops are (docs/paper.md D11)"));
   return {"shared.joystick_map",

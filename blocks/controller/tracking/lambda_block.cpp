@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "blocks/controller/tracking/lambda_scaling.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -13,8 +13,7 @@ namespace {
 class LambdaBlock final : public Block {
  public:
   LambdaBlock(const Params& p, Declarations& d) : enabled_(p.boolean("enabled")) {
-    wrappers::read_real_params(p, laws::kLambdaScalingFields, params_);
-    wrappers::throw_if_invalid(params_);
+    read_fields(p, params_);
     error_ = d.input("error", 3, "body-frame tracking error [x~_b (m), y~_b (m), psi~_b (rad)]");
     lambda_ = d.output("lambda", 1, "lambda of Eq. (19), >= 1 (1 when disabled)");
     V_ = d.output("V", 1, "unscaled Lyapunov function V of Eq. (20)");
@@ -54,7 +53,7 @@ class LambdaBlock final : public Block {
 
 BlockType lambda_type() {
   std::vector<ParamSpec> params;
-  wrappers::append_real_params(params, laws::kLambdaScalingFields);
+  append_param_specs<laws::LambdaScalingParams>(params);
   params.push_back(param::boolean("enabled", true, "false: lambda = 1 always (the unscaled law (6), Exp 1 and Exp 5)"));
   return {"control.lambda",
           "Geometric lambda-scaling of the tracking law, Eqs. (15)-(20).",

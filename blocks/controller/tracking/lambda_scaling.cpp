@@ -14,10 +14,11 @@ double one_minus_cos(double psi) {
 }
 }  // namespace
 
-ParamErrors LambdaScalingParams::validate() const {
-  ParamErrors errors;
-  check_fields(*this, kLambdaScalingFields, errors);
-  return errors;
+const ParamTable<LambdaScalingParams>& LambdaScalingParams::param_table() {
+  static const ParamTable<LambdaScalingParams> table{
+      real_field(&LambdaScalingParams::c, "c", "", Interval::above(0), "level set V_lambda = c of Eqs. (16), (19)"),
+  };
+  return table;
 }
 
 // Eq. (17), written as lambda = (w + sqrt(w^2 + 2 c rho^2)) / (2c) with w = 1 - cos(psi~), rho^2 = x~^2 + y~^2,

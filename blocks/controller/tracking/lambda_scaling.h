@@ -5,7 +5,7 @@
 #include <array>
 #include <string>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/tracking/body_error.h"
 #include "blocks/controller/tracking/lyapunov.h"
@@ -15,12 +15,8 @@ namespace trellis::laws {
 struct LambdaScalingParams {
   double c = 0.8;  // level of V above which the law is scaled, Eqs. (16), (19) [same unit as V], valid (0, inf).
                    // Table III (field): 0.8; simulation Exp 1: 0.7.
-  ParamErrors validate() const;
+  static const ParamTable<LambdaScalingParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<LambdaScalingParams>, 1> kLambdaScalingFields{{
-    {"c", "", &LambdaScalingParams::c, Interval::positive(), "level set V_lambda = c of Eqs. (16), (19)"},
-}};
 
 struct LambdaScaling {
   double lambda = 1.0;    // Eq. (19), >= 1

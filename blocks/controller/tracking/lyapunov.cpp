@@ -4,10 +4,12 @@
 
 namespace trellis::laws {
 
-ParamErrors TrackingGains::validate() const {
-  ParamErrors errors;
-  check_fields(*this, kTrackingGainsFields, errors);
-  return errors;
+const ParamTable<TrackingGains>& TrackingGains::param_table() {
+  static const ParamTable<TrackingGains> table{
+      real_field(&TrackingGains::k_x, "k_x", "1/s", Interval::above(0), "surge error gain of Eqs. (6), (18)"),
+      real_field(&TrackingGains::k_psi, "k_psi", "rad/s", Interval::above(0), "heading error gain of Eqs. (6), (18)"),
+  };
+  return table;
 }
 
 // Eq. (6), erratum 1: the third term of r_c is y~_b u_d.

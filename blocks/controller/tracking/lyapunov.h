@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/tracking/body_error.h"
 
@@ -20,13 +20,8 @@ struct TrackingGains {
   double k_x = 0.6;    // surge gain [1/s], valid (0, inf); Theorem 1 asks > 1/2
   double k_psi = 1.7;  // yaw gain [rad/s], valid (0, inf); Theorem 1 asks > 1/2
 
-  ParamErrors validate() const;
+  static const ParamTable<TrackingGains>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<TrackingGains>, 2> kTrackingGainsFields{{
-    {"k_x", "1/s", &TrackingGains::k_x, Interval::positive(), "surge error gain of Eqs. (6), (18)"},
-    {"k_psi", "rad/s", &TrackingGains::k_psi, Interval::positive(), "heading error gain of Eqs. (6), (18)"},
-}};
 
 // Eq. (6), erratum 1 applied (third yaw term y~_b u_d, not the printed ydot_b u_d):
 //   u_c = u_d cos(psi~_b) + k_x x~_b

@@ -3,7 +3,7 @@
 
 #include "blocks/controller/tracking/lambda_scaling.h"
 #include "blocks/controller/tracking/lyapunov.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -12,8 +12,7 @@ namespace {
 class LyapunovBlock final : public Block {
  public:
   LyapunovBlock(const Params& p, Declarations& d) {
-    wrappers::read_real_params(p, laws::kTrackingGainsFields, gains_);
-    wrappers::throw_if_invalid(gains_);
+    read_fields(p, gains_);
     laws::LambdaScalingParams scaling;
     scaling.c = p.real("guarantee_c");
     const std::vector<double>& w = p.vector("guarantee_error");
@@ -44,7 +43,7 @@ class LyapunovBlock final : public Block {
 
 BlockType lyapunov_type() {
   std::vector<ParamSpec> params;
-  wrappers::append_real_params(params, laws::kTrackingGainsFields);
+  append_param_specs<laws::TrackingGains>(params);
   params.push_back(param::real("guarantee_c", 0.8, "",
                                "level c of the lambda scaling this law runs with; used only for the load-time "
                                "gain-guarantee report (Theorem 2)")

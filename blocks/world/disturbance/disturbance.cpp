@@ -3,31 +3,36 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 #include "blocks/world/sensors/noise.h"
 
 namespace trellis::laws {
 
+const ParamTable<DisturbanceParams>& DisturbanceParams::param_table() {
+  static const ParamTable<DisturbanceParams> table{
+      real_field(&DisturbanceParams::C_d, "C_d", "(m/s)^2 + (rad/s)^2", Interval::closed(0, 100),
+                 "bound of ||d||^2, Eq. (10)"),
+      real_field(&DisturbanceParams::surge_share, "surge_share", "", Interval::closed(0, 1),
+                 "share of C_d in the surge channel d_x (the rest in d_psi)"),
+      integer_field(&DisturbanceParams::components, "components", Interval::closed(1, 1000), "sines per channel (M)"),
+      real_field(&DisturbanceParams::min_frequency, "min_frequency", "Hz", Interval::above(0),
+                 "lowest frequency of the sines"),
+      real_field(&DisturbanceParams::max_frequency, "max_frequency", "Hz", Interval::above(0),
+                 "highest frequency of the sines (the bandwidth)"),
+  };
+  return table;
+}
+
 ParamErrors DisturbanceParams::validate() const {
   ParamErrors errors;
-  auto bad = [&](const char* field, double v, const char* unit, const char* range) {
-    errors.push_back({field, std::string(field) + " = " + describe_value(v, unit) + " is outside the valid range " + range});
-  };
-  if (!(C_d >= 0.0 && std::isfinite(C_d))) bad("C_d", C_d, "", "[0, inf)");
-  if (!(surge_share >= 0.0 && surge_share <= 1.0)) bad("surge_share", surge_share, "", "[0, 1]");
-  if (!(components >= 1.0 && components <= 1000.0 && components == std::floor(components)))
-    bad("components", components, "", "whole numbers in [1, 1000]");
-  if (!(min_frequency > 0.0 && std::isfinite(min_frequency))) bad("min_frequency", min_frequency, "Hz", "(0, inf)");
-  if (!(max_frequency >= min_frequency && std::isfinite(max_frequency)))
-    errors.push_back({"max_frequency", "max_frequency = " + describe_value(max_frequency, "Hz") +
-                                           " must be at least min_frequency = " + describe_value(min_frequency, "Hz")});
+  if (!(max_frequency >= min_frequency)) {
+    errors.emplace_back("max_frequency", "max_frequency = " + with_unit(max_frequency, "Hz") +
+                                             " must be at least min_frequency = " + with_unit(min_frequency, "Hz"));
+  }
   return errors;
 }
 
 BoundedDisturbance::BoundedDisturbance(const DisturbanceParams& params, std::uint64_t seed) {
-  const ParamErrors errors = params.validate();
-  if (!errors.empty()) throw std::invalid_argument(errors.front().message);
   amplitude_ = {std::sqrt(params.surge_share * params.C_d), std::sqrt((1.0 - params.surge_share) * params.C_d)};
   const auto m = static_cast<std::size_t>(params.components);
   const double log_ratio = std::log(params.max_frequency / params.min_frequency);

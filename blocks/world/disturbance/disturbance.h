@@ -17,23 +17,25 @@
 #include <cstdint>
 #include <vector>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 
 namespace trellis::laws {
 
 struct DisturbanceParams {
   double C_d = 0.1;            // bound of ||d||^2 (10) [mixed: (m/s)^2 + (rad/s)^2], Sec. VI-B4 suggests ~0.1
-  double surge_share = 0.5;    // share s of C_d in the surge channel, [0, 1]
-  double components = 4;       // M, sines per channel, integer >= 1
-  double min_frequency = 0.02; // f_min [Hz], > 0
+  double surge_share = 0.5;    // share s of C_d in the surge channel
+  double components = 4;       // M, sines per channel, a whole number
+  double min_frequency = 0.02; // f_min [Hz]
   double max_frequency = 0.5;  // f_max [Hz], >= f_min: the bandwidth
 
-  ParamErrors validate() const;
+  static const ParamTable<DisturbanceParams>& param_table();  // every field's declaration (runtime/param_table.h)
+  ParamErrors validate() const;  // max_frequency >= min_frequency
 };
 
 class BoundedDisturbance {
  public:
-  // Throws std::invalid_argument when params.validate() is not empty.
+  // @pre check_params(params) is empty: the loader checks a graph's values, code that sets them by hand checks
+  // them.
   BoundedDisturbance(const DisturbanceParams& params, std::uint64_t seed);
 
   // d(t) = [d_x (m/s), d_psi (rad/s)]. Non-finite t gives [0, 0].

@@ -11,13 +11,8 @@ namespace {
 
 laws::DisturbanceParams read_params(const Params& p) {
   laws::DisturbanceParams q;
-  q.C_d = p.real("C_d");
-  q.surge_share = p.real("surge_share");
-  q.components = static_cast<double>(p.integer("components"));
-  q.min_frequency = p.real("min_frequency");
-  q.max_frequency = p.real("max_frequency");
-  const laws::ParamErrors errors = q.validate();
-  if (!errors.empty()) throw ParamError(errors.front().field, errors.front().message);
+  read_fields(p, q);
+  throw_first(q.validate());
   return q;
 }
 
@@ -57,13 +52,7 @@ BlockType disturbance_type() {
           "A_i / sqrt(2 M). C_d mixes units as the paper's (10) does ((m/s)^2 + (rad/s)^2); the field suggests "
           "C_d ~ 0.1 (Sec. VI-B4). C_d = 0 gives d = 0. The sample time is continuous (a smooth input for the "
           "solver); set sample_time to hold it instead.",
-          {param::real("C_d", 0.1, "(m/s)^2 + (rad/s)^2", "bound of ||d||^2, Eq. (10)").in(Interval::closed(0, 100)),
-           param::real("surge_share", 0.5, "", "share of C_d in the surge channel d_x (the rest in d_psi)")
-               .in(Interval::closed(0, 1)),
-           param::integer("components", 4, "sines per channel (M)").in(Interval::closed(1, 1000)),
-           param::real("min_frequency", 0.02, "Hz", "lowest frequency of the sines").in(Interval::above(0)),
-           param::real("max_frequency", 0.5, "Hz", "highest frequency of the sines (the bandwidth)")
-               .in(Interval::above(0))},
+          param_specs<laws::DisturbanceParams>(),
           factory_of<DisturbanceBlock>()};
 }
 

@@ -5,10 +5,20 @@
 
 namespace trellis::laws {
 
-ParamErrors StickAxisParams::validate() const {
-  ParamErrors errors;
-  check_fields(*this, kStickAxisFields, errors);
-  return errors;
+const ParamTable<StickAxisParams>& StickAxisParams::param_table() {
+  static const ParamTable<StickAxisParams> table{
+      real_field(&StickAxisParams::stiffness, "stiffness", "1/s^2", Interval::above(0),
+                 "feedback spring toward the mapped automatic input (Table IV pitch/roll stiffness)"),
+      real_field(&StickAxisParams::damping_ratio, "damping_ratio", "", Interval::above(0), "feedback damping ratio"),
+      real_field(&StickAxisParams::hand_stiffness, "hand_stiffness", "1/s^2", Interval::at_least(0),
+                 "operator hand spring of a full grip"),
+      real_field(&StickAxisParams::hand_damping_ratio, "hand_damping_ratio", "", Interval::at_least(0),
+                 "operator hand damping ratio"),
+      real_field(&StickAxisParams::stop_stiffness, "stop_stiffness", "1/s^2", Interval::above(0), "end-stop spring"),
+      real_field(&StickAxisParams::stop_damping_ratio, "stop_damping_ratio", "", Interval::at_least(0),
+                 "end-stop damping ratio"),
+  };
+  return table;
 }
 
 // Sec. IV-C, Table IV (model in the header).

@@ -17,7 +17,7 @@
 
 #include <array>
 
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 
 namespace trellis::laws {
 
@@ -34,21 +34,8 @@ struct StickAxisParams {
   double stop_stiffness = 1.0e5;     // end-stop spring beyond |q| = 1 [1/s^2], valid (0, inf)
   double stop_damping_ratio = 1.0;   // end-stop damping [-], valid [0, inf)
 
-  ParamErrors validate() const;
+  static const ParamTable<StickAxisParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<StickAxisParams>, 6> kStickAxisFields{{
-    {"stiffness", "1/s^2", &StickAxisParams::stiffness, Interval::positive(),
-     "feedback spring toward the mapped automatic input (Table IV pitch/roll stiffness)"},
-    {"damping_ratio", "", &StickAxisParams::damping_ratio, Interval::positive(), "feedback damping ratio"},
-    {"hand_stiffness", "1/s^2", &StickAxisParams::hand_stiffness, Interval::non_negative(),
-     "operator hand spring of a full grip"},
-    {"hand_damping_ratio", "", &StickAxisParams::hand_damping_ratio, Interval::non_negative(),
-     "operator hand damping ratio"},
-    {"stop_stiffness", "1/s^2", &StickAxisParams::stop_stiffness, Interval::positive(), "end-stop spring"},
-    {"stop_damping_ratio", "", &StickAxisParams::stop_damping_ratio, Interval::non_negative(),
-     "end-stop damping ratio"},
-}};
 
 // The operator's hand on one axis: grip 0 = released, 1 = firm hold; target = where the operator wants the
 // stick (normalised, [-1, 1]). A grip between 0 and 1 models a light touch (and lets scripts ramp smoothly).

@@ -3,10 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "blocks/world/hmi/force_feedback_stick.h"
-#include "blocks/library/law_params.h"
+#include "runtime/param_table.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -15,15 +14,13 @@ namespace {
 class StickBlock final : public Block {
  public:
   StickBlock(const Params& p, Declarations& d) : initial_(p.vector("initial")) {
-    for (const auto& f : laws::kStickAxisFields) {
-      if (std::strcmp(f.name, "stiffness") == 0) continue;
-      pitch_.*(f.member) = p.real(f.name);
+    for (const auto& f : laws::StickAxisParams::param_table()) {
+      if (f.spec.name == "stiffness") continue;
+      pitch_.*(f.member) = p.real(f.spec.name);
     }
     roll_ = pitch_;
     pitch_.stiffness = p.real("stiffness_pitch");
     roll_.stiffness = p.real("stiffness_roll");
-    wrappers::throw_if_invalid(pitch_);
-    wrappers::throw_if_invalid(roll_);
     target_ = d.input("target", 2, "force-feedback target [u_m, r_m] (normalised), from shared.joystick_map",
                       Feedthrough::None);
     hand_ = d.optional_input("hand", 4,
@@ -72,20 +69,21 @@ class StickBlock final : public Block {
 };
 
 BlockType stick_type() {
+  // The law's fields, shared by both axes, except the feedback spring, which each axis has of its own.
   std::vector<ParamSpec> params;
-  const laws::StickAxisParams defaults;
-  for (const auto& f : laws::kStickAxisFields) {
-    if (std::strcmp(f.name, "stiffness") == 0) {
-      params.push_back(param::real("stiffness_pitch", defaults.stiffness, f.unit,
-                                   "pitch feedback spring toward u_m (Table IV: 1000)")
-                           .in(wrappers::interval_of(f.range)));
-      params.push_back(param::real("stiffness_roll", defaults.stiffness, f.unit,
-                                   "roll feedback spring toward r_m (Table IV: 1000)")
-                           .in(wrappers::interval_of(f.range)));
+  for (const auto& f : laws::StickAxisParams::param_table()) {
+    ParamSpec spec = f.spec;
+    if (spec.name == "stiffness") {
+      spec.name = "stiffness_pitch";
+      spec.doc = "pitch feedback spring toward u_m (Table IV: 1000)";
+      params.push_back(spec);
+      spec.name = "stiffness_roll";
+      spec.doc = "roll feedback spring toward r_m (Table IV: 1000)";
+      params.push_back(std::move(spec));
       continue;
     }
-    params.push_back(param::real(f.name, defaults.*(f.member), f.unit, std::string(f.doc) + " (both axes)")
-                         .in(wrappers::interval_of(f.range)));
+    spec.doc += " (both axes)";
+    params.push_back(std::move(spec));
   }
   params.push_back(param::vector("initial", {0.0, 0.0}, "", "initial deflection [u_joy, r_joy], at rest").size(2));
   return {"hmi.stick",
