@@ -4,8 +4,8 @@
 // initializers are the defaults (the paper's tables). The struct publishes, as P::param_table(), one row per field:
 // the member it fills and its ParamSpec (kind, unit, default read from P{}, valid range, doc). That row is the
 // field's only declaration:
-//   - a block wrapper makes its registry entry from it (param_specs), so the loader checks each range once, when
-//     the graph is compiled, and reads the checked values back into the struct (read_fields);
+//   - a block wrapper makes its registry entry from it (append_param_specs), so the loader checks each range once,
+//     when the graph is compiled, and reads the checked values back into the struct (read_fields);
 //   - code that fills the struct by hand (unit tests, benchmarks) checks it with check_params(), which gives the
 //     loader's words for a value out of range.
 // The struct's validate(), where it has one, keeps only what one range cannot say (cross-field checks such as

@@ -2,8 +2,6 @@
 // (PAPER-NOTES open point 5; docs/paper.md).
 #pragma once
 
-#include <array>
-
 #include "runtime/param_table.h"
 #include "blocks/controller/tracking/body_error.h"
 #include "blocks/controller/tracking/lyapunov.h"
@@ -19,9 +17,9 @@ enum class SpeedUpMode {
 };
 
 struct TimeScalingParams {
-  double a = 2.0;         // activation error [m], valid [0, inf). Fig. 4 and Exp 8: 2 m.
-  double e_max = 4.0;     // ||e||_max, error at which the reference stops [m], valid (a, inf). Fig. 4: 4 m.
-  double eps_max = 1.25;  // largest speed-up factor (lead_aware) [-], valid [1, inf); 1 disables speed-up.
+  double a = 2.0;         // activation error [m]. Fig. 4 and Exp 8: 2 m.
+  double e_max = 4.0;     // ||e||_max, error at which the reference stops [m], > a. Fig. 4: 4 m.
+  double eps_max = 1.25;  // largest speed-up factor (lead_aware) [-]; 1 disables speed-up.
   SpeedUpMode mode = SpeedUpMode::lead_aware;
 
   static const ParamTable<TimeScalingParams>& param_table();  // every field's declaration (runtime/param_table.h)

@@ -10,7 +10,6 @@
 // All precomputation happens in the constructor; sample() allocates nothing.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -26,7 +25,7 @@ struct Waypoint {
 };
 
 struct ReferencePathParams {
-  double u_d = 0.7;  // desired surge speed [m/s], Table III, valid (0, inf)
+  double u_d = 0.7;  // desired surge speed [m/s], Table III
   static const ParamTable<ReferencePathParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
 

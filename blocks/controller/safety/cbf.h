@@ -41,16 +41,16 @@ struct ObstacleSet {
 enum class TurnSide { left, right };
 
 struct CbfParams {
-  double K = 0.08;         // CBF boundary constant of J = K B + C, Eq. (31) [1/s], valid [0, inf). Table III.
-  double C = 0.01;         // CBF relaxation constant, Eq. (31) [1/(m^2 s)], valid [0, inf). Table III.
-  double k_cbf = 1.0;      // turning gain of Eq. (32) [-], valid [0, inf). Not in the paper: docs/paper.md.
-  double r_max = 1.0;      // yaw-rate scale and bound of the turning term of Eq. (32) [rad/s], valid (0, inf).
+  double K = 0.08;         // CBF boundary constant of J = K B + C, Eq. (31) [1/s]. Table III.
+  double C = 0.01;         // CBF relaxation constant, Eq. (31) [1/(m^2 s)]. Table III.
+  double k_cbf = 1.0;      // turning gain of Eq. (32) [-]. Not in the paper: docs/paper.md.
+  double r_max = 1.0;      // yaw-rate scale and bound of the turning term of Eq. (32) [rad/s].
                            // Not in Table III: docs/paper.md.
-  double q_floor = 1e-3;   // floor on q_i = d_i^2 - r_i^2 [m^2], valid (0, inf): on or inside a safe circle the
+  double q_floor = 1e-3;   // floor on q_i = d_i^2 - r_i^2 [m^2]: on or inside a safe circle the
                            // barrier is evaluated at q_floor (no inf/NaN), see docs/paper.md.
-  double lgb_floor = 1e-2; // floor on |L_gB_0| [1/m^3], valid (0, inf): below it the surge authority of (32)
+  double lgb_floor = 1e-2; // floor on |L_gB_0| [1/m^3]: below it the surge authority of (32)
                            // fades linearly to zero instead of dividing by ~0, see docs/paper.md.
-  double rate_fraction = 0.5;  // beta [-], valid [0, 1]: while active, u_o drives B_dot to beta J. beta = 0 is the
+  double rate_fraction = 0.5;  // beta [-]: while active, u_o drives B_dot to beta J. beta = 0 is the
                                // printed (32) (B_dot = 0), which stops the robot dead at static obstacles and
                                // deadlocks against the tracking law; docs/paper.md.
   TurnSide preferred_side = TurnSide::left;

@@ -1,8 +1,6 @@
 // Human command and intent, Eqs. (36)-(38) (open point 4 settled), and exponential blending, Eqs. (39)-(41).
 #pragma once
 
-#include <array>
-
 #include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/shared/joystick_map.h"
@@ -23,9 +21,9 @@ enum class HumanInputMode {
 
 // Table III.
 struct HumanInputParams {
-  double k_hx = 1.0;    // human surge gain [m/s], valid (0, inf); used by the two non-default modes
-  double k_hpsi = 0.5;  // human yaw-rate gain [rad/s], valid (0, inf); used by the two non-default modes
-  double k_s = 5.0;     // spring constant of the intent storage functions (37), (38) [-], valid (0, inf)
+  double k_hx = 1.0;    // human surge gain [m/s]; used by the two non-default modes
+  double k_hpsi = 0.5;  // human yaw-rate gain [rad/s]; used by the two non-default modes
+  double k_s = 5.0;     // spring constant of the intent storage functions (37), (38) [-]
   HumanInputMode mode = HumanInputMode::stick_velocity;
 
   static const ParamTable<HumanInputParams>& param_table();  // every field's declaration (runtime/param_table.h)

@@ -1,8 +1,6 @@
 // Mapping of the automatic command to the normalised joystick axes, Eqs. (34)-(35).
 #pragma once
 
-#include <array>
-
 #include "runtime/param_table.h"
 #include "blocks/library/types.h"
 
@@ -16,8 +14,8 @@ struct StickPosition {
 
 // Table IV. k_jx, k_jpsi are the speeds a full deflection stands for.
 struct JoystickMapParams {
-  double k_jx = 1.5;    // surge speed at full pitch [m/s], valid (0, inf)
-  double k_jpsi = 2.0;  // yaw rate at full roll [rad/s], valid (0, inf)
+  double k_jx = 1.5;    // surge speed at full pitch [m/s]
+  double k_jpsi = 2.0;  // yaw rate at full roll [rad/s]
   bool clamp = true;    // clamp u_m, r_m to [-1, 1] (docs/paper.md: why this is the default)
 
   static const ParamTable<JoystickMapParams>& param_table();  // every field's declaration (runtime/param_table.h)

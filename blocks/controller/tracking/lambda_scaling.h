@@ -2,7 +2,6 @@
 // Theorems 1 and 2 (PAPER-NOTES open point 7).
 #pragma once
 
-#include <array>
 #include <string>
 
 #include "runtime/param_table.h"
@@ -13,7 +12,7 @@
 namespace trellis::laws {
 
 struct LambdaScalingParams {
-  double c = 0.8;  // level of V above which the law is scaled, Eqs. (16), (19) [same unit as V], valid (0, inf).
+  double c = 0.8;  // level of V above which the law is scaled, Eqs. (16), (19) [same unit as V].
                    // Table III (field): 0.8; simulation Exp 1: 0.7.
   static const ParamTable<LambdaScalingParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };

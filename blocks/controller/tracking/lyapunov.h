@@ -1,8 +1,6 @@
 // Lyapunov trajectory-tracking law, Eq. (6) (with erratum 1), and its Lyapunov function, Eq. (12)/(20).
 #pragma once
 
-#include <array>
-
 #include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/tracking/body_error.h"
@@ -17,8 +15,8 @@ struct ReferenceRates {
 
 // Gains of Eqs. (6) and (18). Defaults: Table III (field values).
 struct TrackingGains {
-  double k_x = 0.6;    // surge gain [1/s], valid (0, inf); Theorem 1 asks > 1/2
-  double k_psi = 1.7;  // yaw gain [rad/s], valid (0, inf); Theorem 1 asks > 1/2
+  double k_x = 0.6;    // surge gain [1/s]; Theorem 1 asks > 1/2
+  double k_psi = 1.7;  // yaw gain [rad/s]; Theorem 1 asks > 1/2
 
   static const ParamTable<TrackingGains>& param_table();  // every field's declaration (runtime/param_table.h)
 };

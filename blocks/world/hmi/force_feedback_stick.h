@@ -15,8 +15,6 @@
 //   b_f = 2 zeta_f sqrt(k_f),  b_h = 2 zeta_h sqrt(k_h)
 #pragma once
 
-#include <array>
-
 #include "runtime/param_table.h"
 
 namespace trellis::laws {
@@ -27,12 +25,12 @@ struct StickAxisState {
 };
 
 struct StickAxisParams {
-  double stiffness = 1000.0;         // k_f [1/s^2], Table IV (k_fx pitch, k_fpsi roll), valid (0, inf)
-  double damping_ratio = 0.7;        // zeta_f [-], valid (0, inf)
-  double hand_stiffness = 20000.0;   // k_h of a firm grip [1/s^2], valid [0, inf)
-  double hand_damping_ratio = 0.7;   // zeta_h [-], valid [0, inf)
-  double stop_stiffness = 1.0e5;     // end-stop spring beyond |q| = 1 [1/s^2], valid (0, inf)
-  double stop_damping_ratio = 1.0;   // end-stop damping [-], valid [0, inf)
+  double stiffness = 1000.0;         // k_f [1/s^2], Table IV (k_fx pitch, k_fpsi roll)
+  double damping_ratio = 0.7;        // zeta_f [-]
+  double hand_stiffness = 20000.0;   // k_h of a firm grip [1/s^2]
+  double hand_damping_ratio = 0.7;   // zeta_h [-]
+  double stop_stiffness = 1.0e5;     // end-stop spring beyond |q| = 1 [1/s^2]
+  double stop_damping_ratio = 1.0;   // end-stop damping [-]
 
   static const ParamTable<StickAxisParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
