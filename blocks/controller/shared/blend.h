@@ -1,9 +1,7 @@
 // Human command and intent, Eqs. (36)-(38) (open point 4 settled), and exponential blending, Eqs. (39)-(41).
 #pragma once
 
-#include <array>
-
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 #include "blocks/library/types.h"
 #include "blocks/controller/shared/joystick_map.h"
 
@@ -23,19 +21,14 @@ enum class HumanInputMode {
 
 // Table III.
 struct HumanInputParams {
-  double k_hx = 1.0;    // human surge gain [m/s], valid (0, inf); used by the two non-default modes
-  double k_hpsi = 0.5;  // human yaw-rate gain [rad/s], valid (0, inf); used by the two non-default modes
-  double k_s = 5.0;     // spring constant of the intent storage functions (37), (38) [-], valid (0, inf)
+  double k_hx = 1.0;    // human surge gain [m/s]; used by the two non-default modes
+  double k_hpsi = 0.5;  // human yaw-rate gain [rad/s]; used by the two non-default modes
+  double k_s = 5.0;     // spring constant of the intent storage functions (37), (38) [-]
   HumanInputMode mode = HumanInputMode::stick_velocity;
 
-  ParamErrors validate() const;
+  static const ParamTable<HumanInputParams>& param_table();  // every field's declaration (runtime/param_table.h)
+  ParamErrors validate() const;  // the cross-field checks
 };
-
-inline constexpr std::array<FieldSpec<HumanInputParams>, 3> kHumanInputFields{{
-    {"k_hx", "m/s", &HumanInputParams::k_hx, Interval::positive(), "human surge gain, Eq. (36)"},
-    {"k_hpsi", "rad/s", &HumanInputParams::k_hpsi, Interval::positive(), "human yaw-rate gain, Eq. (36)"},
-    {"k_s", "", &HumanInputParams::k_s, Interval::positive(), "spring constant of Eqs. (37), (38)"},
-}};
 
 struct HumanIntent {
   double x_h = 0.0;     // x~_h = u_m - u_joy [-]

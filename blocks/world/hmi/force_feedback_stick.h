@@ -15,9 +15,7 @@
 //   b_f = 2 zeta_f sqrt(k_f),  b_h = 2 zeta_h sqrt(k_h)
 #pragma once
 
-#include <array>
-
-#include "blocks/library/params.h"
+#include "runtime/param_table.h"
 
 namespace trellis::laws {
 
@@ -27,28 +25,15 @@ struct StickAxisState {
 };
 
 struct StickAxisParams {
-  double stiffness = 1000.0;         // k_f [1/s^2], Table IV (k_fx pitch, k_fpsi roll), valid (0, inf)
-  double damping_ratio = 0.7;        // zeta_f [-], valid (0, inf)
-  double hand_stiffness = 20000.0;   // k_h of a firm grip [1/s^2], valid [0, inf)
-  double hand_damping_ratio = 0.7;   // zeta_h [-], valid [0, inf)
-  double stop_stiffness = 1.0e5;     // end-stop spring beyond |q| = 1 [1/s^2], valid (0, inf)
-  double stop_damping_ratio = 1.0;   // end-stop damping [-], valid [0, inf)
+  double stiffness = 1000.0;         // k_f [1/s^2], Table IV (k_fx pitch, k_fpsi roll)
+  double damping_ratio = 0.7;        // zeta_f [-]
+  double hand_stiffness = 20000.0;   // k_h of a firm grip [1/s^2]
+  double hand_damping_ratio = 0.7;   // zeta_h [-]
+  double stop_stiffness = 1.0e5;     // end-stop spring beyond |q| = 1 [1/s^2]
+  double stop_damping_ratio = 1.0;   // end-stop damping [-]
 
-  ParamErrors validate() const;
+  static const ParamTable<StickAxisParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
-
-inline constexpr std::array<FieldSpec<StickAxisParams>, 6> kStickAxisFields{{
-    {"stiffness", "1/s^2", &StickAxisParams::stiffness, Interval::positive(),
-     "feedback spring toward the mapped automatic input (Table IV pitch/roll stiffness)"},
-    {"damping_ratio", "", &StickAxisParams::damping_ratio, Interval::positive(), "feedback damping ratio"},
-    {"hand_stiffness", "1/s^2", &StickAxisParams::hand_stiffness, Interval::non_negative(),
-     "operator hand spring of a full grip"},
-    {"hand_damping_ratio", "", &StickAxisParams::hand_damping_ratio, Interval::non_negative(),
-     "operator hand damping ratio"},
-    {"stop_stiffness", "1/s^2", &StickAxisParams::stop_stiffness, Interval::positive(), "end-stop spring"},
-    {"stop_damping_ratio", "", &StickAxisParams::stop_damping_ratio, Interval::non_negative(),
-     "end-stop damping ratio"},
-}};
 
 // The operator's hand on one axis: grip 0 = released, 1 = firm hold; target = where the operator wants the
 // stick (normalised, [-1, 1]). A grip between 0 and 1 models a light touch (and lets scripts ramp smoothly).
