@@ -85,7 +85,7 @@ plots:
     panels:
       - title: a) Reference and actual trajectories
         xy: true
-        scene: orchards/lido_rows.yaml
+        background: orchards/lido_rows.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6

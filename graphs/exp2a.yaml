@@ -45,6 +45,7 @@ blocks:
       # The scene's two moving obstacles, as paths that end at x = 34 m, 6.6 m beyond the far headland turn (out of
       # the CBF's reach), so that they stay inside the trajectory plot instead of running on at constant velocity.
       scene_moving: false
+      path_names: "Moving1, Moving2"     # the scene's names for them
       paths:
         - {path: 0, x: 5, y: 0}        # Moving1: from (5, 0) along +X (docs/paper.md, "The orchard", decision 1)
         - {path: 0, x: 34, y: 0}
@@ -111,15 +112,14 @@ plots:
     panels:
       - title: a) Reference and actual trajectories with obstacles
         xy: true
-        scene: orchards/lido_exp2a.yaml
+        background: orchards/lido_exp2a.yaml
+        obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving1, Moving2
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6
         series:
           - {x: "controller.pose_d[0]", y: "controller.pose_d[1]", label: reference, style: dashed}
           - {x: "robot.pose[0]", y: "robot.pose[1]", label: robot}
-          - {x: "obstacles.obstacles[15]", y: "obstacles.obstacles[16]", label: moving obstacle 1, style: dotted}
-          - {x: "obstacles.obstacles[20]", y: "obstacles.obstacles[21]", label: moving obstacle 2, style: dotted}
       - title: "b) e^(−V_h): the operator's intent"
         series:
           - {y: "controller.weights[0]", label: "e^(−V_hx)"}

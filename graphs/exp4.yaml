@@ -37,14 +37,14 @@ plots:
     panels:
       - title: a) Reference and actual trajectories and obstacles
         xy: true
-        scene: orchards/lido.yaml
+        background: orchards/lido.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6
         series:
           - {x: "controller.pose_d[0]", y: "controller.pose_d[1]", label: reference, style: dashed}
           - {x: "robot.pose[0]", y: "robot.pose[1]", label: robot}
-          - {x: "obstacles.obstacles[15]", y: "obstacles.obstacles[16]", label: moving obstacle, style: dotted}
+          - {x: "obstacles.obstacles[Moving].x", y: "obstacles.obstacles[Moving].y", label: moving obstacle, style: dotted}
       - title: "b) e^(−V_h): the operator's intent"
         series:
           - {y: "controller.weights[0]", label: "e^(−V_hx)"}

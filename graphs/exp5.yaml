@@ -106,7 +106,7 @@ plots:
     panels:
       - title: Reference and actual trajectories
         xy: true
-        scene: orchards/lido_rows.yaml
+        background: orchards/lido_rows.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6

@@ -40,6 +40,7 @@ blocks:
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of
       # the CBF's reach), so that it stays inside the trajectory plot instead of running on for ever.
       scene_moving: false
+      path_names: Moving                 # the scene's name for it
       paths:
         - {path: 0, x: 5, y: 0}
         - {path: 0, x: 34, y: 0}
@@ -109,14 +110,14 @@ plots:
     panels:
       - title: Reference and actual trajectories, with obstacle locations
         xy: true
-        scene: orchards/lido.yaml
+        background: orchards/lido.yaml
+        obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6
         series:
           - {x: "controller.pose_d[0]", y: "controller.pose_d[1]", label: reference, style: dashed}
           - {x: "robot.pose[0]", y: "robot.pose[1]", label: robot}
-          - {x: "obstacles.obstacles[15]", y: "obstacles.obstacles[16]", label: moving obstacle, style: dotted}
       - title: Distance to the closest obstacle less its safe radius, and dis2obs (48)
         ylabel: "[m], [m²]"
         series:

@@ -22,6 +22,30 @@ OutputPort Declarations::output_like(std::string name, InputPort same_width_as, 
   return OutputPort{static_cast<int>(outputs_.size()) - 1};
 }
 
+namespace {
+int expected_width(const SignalLayout& expected) {
+  return expected.fields.empty() || !expected.records.empty() ? expected.width() : kInheritedWidth;
+}
+}  // namespace
+
+InputPort Declarations::input(std::string name, SignalLayout expected, std::string doc, Feedthrough ft) {
+  const int width = expected_width(expected);
+  inputs_.push_back({std::move(name), width, ft, false, std::move(doc), std::move(expected)});
+  return InputPort{static_cast<int>(inputs_.size()) - 1};
+}
+
+InputPort Declarations::optional_input(std::string name, SignalLayout expected, std::string doc, Feedthrough ft) {
+  const int width = expected_width(expected);
+  inputs_.push_back({std::move(name), width, ft, true, std::move(doc), std::move(expected)});
+  return InputPort{static_cast<int>(inputs_.size()) - 1};
+}
+
+OutputPort Declarations::output(std::string name, SignalLayout layout, std::string doc) {
+  const int width = layout.width();
+  outputs_.push_back({std::move(name), width, -1, std::move(doc), std::move(layout)});
+  return OutputPort{static_cast<int>(outputs_.size()) - 1};
+}
+
 void BlockBinding::size_ports(Block& b, int inputs, int outputs) {
   b.io_.in.assign(inputs, nullptr);
   b.io_.in_width.assign(inputs, 0);

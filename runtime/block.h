@@ -26,6 +26,7 @@
 
 #include "runtime/param.h"
 #include "runtime/sample_time.h"
+#include "runtime/signal_layout.h"
 
 namespace trellis {
 
@@ -51,13 +52,15 @@ struct InputDecl {
   Feedthrough feedthrough = Feedthrough::Direct;
   bool optional = false;  // unconnected optional inputs read zeros
   std::string doc;
+  SignalLayout layout;  // the header and record fields expected (unstructured: any vector of the width)
 };
 
 struct OutputDecl {
   std::string name;
   int width = 1;
-  int width_of_input = -1;  // >= 0: the output has the (resolved) width of that input
+  int width_of_input = -1;  // >= 0: the output has the (resolved) width and layout of that input
   std::string doc;
+  SignalLayout layout;  // named fields and records (unstructured: a plain vector)
 };
 
 // Time of a call. `k` is the major step index (in solver evaluations, the index of the step being integrated).
@@ -74,6 +77,13 @@ class Declarations {
   InputPort optional_input(std::string name, int width, std::string doc, Feedthrough ft = Feedthrough::Direct);
   OutputPort output(std::string name, int width, std::string doc);
   OutputPort output_like(std::string name, InputPort same_width_as, std::string doc);
+  // Structured ports (runtime/signal_layout.h). An input expects this header and these record fields; with
+  // records its width is inherited (a whole number of records), without them it is the header's size. The
+  // compiler refuses a wire from an output of another layout. An output's width is its layout's.
+  InputPort input(std::string name, SignalLayout expected, std::string doc, Feedthrough ft = Feedthrough::Direct);
+  InputPort optional_input(std::string name, SignalLayout expected, std::string doc,
+                           Feedthrough ft = Feedthrough::Direct);
+  OutputPort output(std::string name, SignalLayout layout, std::string doc);
   void continuous_states(int n) { continuous_states_ = n; }
   void discrete_states(int n) { discrete_states_ = n; }
   // As many discrete states as the (resolved) width of an input.

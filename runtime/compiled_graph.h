@@ -44,12 +44,27 @@ struct CompiledBlock {
   std::vector<bool> param_given;         // false where the default was used
 
   std::vector<int> in_width, out_width;
+  // Resolved layouts: an output's as declared (or its input's, for outputs of an input's width); an input's is
+  // what its wire carries (unstructured when unconnected).
+  std::vector<SignalLayout> in_layout, out_layout;
   std::vector<int> in_offset;  // into CompiledGraph::signals, or into zeros for unconnected optional inputs
   std::vector<int> in_writer;  // writing block index, -1 when unconnected
   std::vector<int> out_offset;
   SampleTime sample_time;  // resolved: Continuous, Periodic or Constant
   int rate = -1;           // index into rates when periodic
   int xc_offset = 0, nxc = 0, xd_offset = 0, nxd = 0;
+};
+
+// An output reference resolved against the compiled layouts.
+struct ResolvedSignal {
+  std::string block, port;  // the block's own output (a subsystem's export followed)
+  int offset = 0;           // into CompiledGraph::signals
+  int begin = 0;            // the first selected element, counted in the port
+  int width = 0;
+  SignalLayout layout;      // of the selected elements
+
+  // The log column of the i-th selected element, "block.port[begin + i]".
+  std::string column(int i) const { return block + "." + port + "[" + std::to_string(begin + i) + "]"; }
 };
 
 struct LoggedColumn {
@@ -94,7 +109,10 @@ struct CompiledGraph {
     return static_cast<double>(k * base_period.num) / static_cast<double>(base_period.den);
   }
   int find_block(const std::string& name) const;
-  // The signal offset and width of an output reference (after slicing); throws GraphError when it is not one.
+  // What an output reference selects (after slicing and selection by name); throws GraphError when it is not one,
+  // at the reference, naming what there is.
+  ResolvedSignal resolve_signal(const PortRef& ref) const;
+  // The signal offset and width of an output reference (resolve_signal's offset and width).
   std::pair<int, int> resolve_output(const PortRef& ref) const;
 };
 

@@ -269,6 +269,9 @@ void Compiler::instantiate() {
     cb.out_offset.assign(cb.decl.outputs().size(), 0);
     for (std::size_t i = 0; i < cb.decl.inputs().size(); ++i) cb.in_width[i] = cb.decl.inputs()[i].width;
     for (std::size_t i = 0; i < cb.decl.outputs().size(); ++i) cb.out_width[i] = cb.decl.outputs()[i].width;
+    cb.in_layout.assign(cb.decl.inputs().size(), {});
+    cb.out_layout.clear();
+    for (const OutputDecl& out : cb.decl.outputs()) cb.out_layout.push_back(out.layout);
     failed_.back() = false;
   }
 }
@@ -315,7 +318,7 @@ void Compiler::connect() {
       continue;
     }
     writer_of[key] = &w;
-    wires_.push_back({from, out, to, in, w.from.begin, w.from.sliced ? w.from.end : -1, &w});
+    wires_.push_back({from, out, to, in, w.from.sliced ? w.from.begin : 0, w.from.sliced ? w.from.end : -1, &w});
     g_->blocks[to].in_writer[in] = from;
   }
 }
@@ -384,16 +387,17 @@ void Compiler::check_resolved() {
 
 void Compiler::outputs_used_by_log_and_metrics() {
   std::set<std::string> logged;
-  auto log = [&](const PortRef& ref) {
+  auto log = [&](const PortRef& ref) -> std::optional<ResolvedSignal> {
     try {
-      const auto [offset, width] = g_->resolve_output(ref);
-      const int begin = ref.sliced ? ref.begin : 0;
-      for (int i = 0; i < width; ++i) {
-        const std::string column = ref.block + "." + ref.port + "[" + std::to_string(begin + i) + "]";
-        if (logged.insert(column).second) g_->log_columns.push_back({column, offset + i});
+      ResolvedSignal r = g_->resolve_signal(ref);
+      for (int i = 0; i < r.width; ++i) {
+        const std::string column = r.column(i);
+        if (logged.insert(column).second) g_->log_columns.push_back({column, r.offset + i});
       }
+      return r;
     } catch (const GraphError& e) {
       for (const auto& d : e.diagnostics()) sink_.error(d.where, d.message);
+      return std::nullopt;
     }
   };
   for (const PortRef& r : spec_.logged) log(r);
@@ -404,6 +408,13 @@ void Compiler::outputs_used_by_log_and_metrics() {
         if (s.x) log(*s.x);
       }
       for (const BandSpec& b : panel.bands) log(b.signal);
+      if (!panel.obstacles) continue;
+      const auto r = log(*panel.obstacles);
+      const std::vector<std::string>& fields = r ? r->layout.fields : std::vector<std::string>{};
+      auto has = [&](const char* f) { return std::find(fields.begin(), fields.end(), f) != fields.end(); };
+      if (r && (!has("x") || !has("y") || !has("r_safe")))
+        sink_.error(panel.obstacles->loc, "a panel's 'obstacles' are records with fields x, y and r_safe; '" +
+                                              panel.obstacles->str() + "' is " + r->layout.str());
     }
   }
   static const std::map<std::string, Reduce> reductions = {
@@ -439,10 +450,19 @@ int CompiledGraph::find_block(const std::string& n) const {
   return -1;
 }
 
-std::pair<int, int> CompiledGraph::resolve_output(const PortRef& given) const {
+ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
   PortRef ref = given;
   if (const auto alias = spec.output_aliases.find(given.block + "." + given.port); alias != spec.output_aliases.end()) {
-    ref = alias->second;  // a subsystem's exported output: compose the slices
+    ref = alias->second;  // a subsystem's exported output: compose the slices, carry the names
+    ref.loc = given.loc;
+    if (alias->second.named() && (given.sliced || given.named())) {
+      throw GraphError(given.loc, "'" + given.str() + "' selects within '" + alias->second.str() +
+                                      "', an exported selection by name; export the whole port to select within it");
+    }
+    if (given.named()) {
+      ref.record = given.record;
+      ref.field = given.field;
+    }
     if (given.sliced) {
       ref.begin = alias->second.begin + given.begin;
       ref.end = given.end < 0 ? alias->second.end : alias->second.begin + given.end;
@@ -457,14 +477,16 @@ std::pair<int, int> CompiledGraph::resolve_output(const PortRef& given) const {
     throw GraphError(ref.loc, "block '" + cb.name + "' (" + cb.type->name + ") has no output '" + ref.port +
                                   "'; its outputs: " + names_of(cb.decl.outputs()));
   }
-  const int width = cb.out_width[o];
-  const int begin = ref.sliced ? ref.begin : 0;
-  const int end = ref.sliced && ref.end >= 0 ? ref.end : width;
-  if (begin >= width || end > width) {
-    throw GraphError(ref.loc, "element selection '" + ref.str() + "' is outside the port, which has " +
-                                  std::to_string(width) + " elements");
-  }
-  return {cb.out_offset[o] + begin, end - begin};
+  std::string why;
+  const auto sel = select_in(cb.out_layout[o], cb.out_width[o], ref.sliced ? ref.begin : 0, ref.sliced ? ref.end : -1,
+                             ref.record, ref.field, why);
+  if (!sel) throw GraphError(ref.loc, (ref.named() ? "'" : "element selection '") + ref.str() + "' " + why);
+  return {cb.name, ref.port, cb.out_offset[o] + sel->begin, sel->begin, sel->end - sel->begin, sel->layout};
+}
+
+std::pair<int, int> CompiledGraph::resolve_output(const PortRef& ref) const {
+  const ResolvedSignal r = resolve_signal(ref);
+  return {r.offset, r.width};
 }
 
 std::unique_ptr<CompiledGraph> compile_graph(const GraphSpec& spec, const Registry& registry) {

@@ -19,6 +19,8 @@ struct Wire {
   int to_block = -1, to_port = -1;
   int begin = 0, end = -1;  // element slice of the source port; end resolved once widths are known
   const WireSpec* spec = nullptr;
+  bool resolved = false;  // begin, end and layout known (selections by name need the source's layout)
+  SignalLayout layout;    // what the wire carries
 };
 
 class Compiler {
@@ -34,6 +36,7 @@ class Compiler {
     connect();
     resolve_widths();
     check_inputs();
+    check_layouts();
     sink_.throw_if_any();
     order_blocks();
     sink_.throw_if_any();
@@ -52,6 +55,8 @@ class Compiler {
   void connect();
   void resolve_widths();
   void check_inputs();
+  bool resolve_wire(Wire& w);
+  void check_layouts();
   void order_blocks();
   void resolve_sample_times();
   void bind();

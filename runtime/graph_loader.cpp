@@ -356,6 +356,15 @@ bool Loader::resolve_output(PortRef& ref, int depth) {
     return false;
   }
   PortRef inner = exp->second;
+  if (inner.named() && (ref.sliced || ref.named())) {
+    sink_.error(ref.loc, "'" + ref.str() + "' selects within '" + inner.str() +
+                             "', an exported selection by name; export the whole port to select within it");
+    return false;
+  }
+  if (ref.named()) {  // names are resolved by the compiler, within the (sliced) exported port
+    inner.record = ref.record;
+    inner.field = ref.field;
+  }
   if (ref.sliced) {
     inner.begin = exp->second.begin + ref.begin;
     inner.end = ref.end < 0 ? exp->second.end : exp->second.begin + ref.end;
@@ -409,6 +418,7 @@ void Loader::resolve_exported_refs() {
         if (s.x) resolve_output(*s.x);
       }
       for (BandSpec& b : panel.bands) resolve_output(b.signal);
+      if (panel.obstacles) resolve_output(*panel.obstacles);
     }
   }
 }

@@ -61,7 +61,8 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
         sink_.error(loc_of(q, file), "a panel is a map {title, series, ...}");
         continue;
       }
-      check_keys(q, file, {"title", "xlabel", "ylabel", "xy", "scene", "height", "series", "bands"}, "a panel");
+      check_keys(q, file, {"title", "xlabel", "ylabel", "xy", "background", "obstacles", "height", "series", "bands"},
+                 "a panel");
       PanelSpec panel;
       panel.loc = loc_of(q, file);
       if (q["title"]) panel.title = text_of(q["title"], file, "a title");
@@ -73,7 +74,13 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
       } catch (const YAML::Exception&) {
         sink_.error(loc_of(q, file), "panel 'xy' is true/false and 'height' a number (a multiple of the default)");
       }
-      if (q["scene"]) panel.scene = (fs::path(base_dir) / text_of(q["scene"], file, "a scene file path")).lexically_normal().string();
+      if (q["background"]) {
+        panel.background =
+            (fs::path(base_dir) / text_of(q["background"], file, "a scene file path")).lexically_normal().string();
+      }
+      if (q["obstacles"]) panel.obstacles = ref_of(q["obstacles"], file, "");
+      if ((q["background"] || q["obstacles"]) && !panel.xy)
+        sink_.error(panel.loc, "a panel's 'background' and 'obstacles' are drawn in XY panels; add 'xy: true'");
       if (const YAML::Node series = q["series"]) {
         for (const YAML::Node& s : series) {
           SeriesSpec spec;

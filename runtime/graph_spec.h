@@ -22,8 +22,11 @@ struct ValueSpec {
   SourceLoc loc;
 };
 
-// "block.port", "block.port[2]" or "block.port[0:2]" (elements begin..end-1). Block names may hold '/' for
-// subsystem paths ("controller/lyap.u").
+// "block.port", "block.port[2]" or "block.port[0:2]" (elements begin..end-1), and on structured ports
+// (runtime/signal_layout.h) by name: "block.port[Moving2]" (a record), "block.port[Moving2].x" (its field),
+// "block.port.psi" (a header field). Block names may hold '/' for subsystem paths ("controller/lyap.u"). Names
+// are resolved by the compiler, which knows the layouts; a subsystem's exported output may be sliced by
+// elements and then selected by name.
 struct PortRef {
   std::string block;
   std::string port;
@@ -31,7 +34,10 @@ struct PortRef {
   int end = -1;  // -1: to the end of the port
   bool sliced = false;
   SourceLoc loc;
+  std::string record;  // a record's name, "" for none
+  std::string field;   // a field's name (of `record`, or of the header), "" for none
 
+  bool named() const { return !record.empty() || !field.empty(); }
   std::string str() const;
 };
 
@@ -75,8 +81,13 @@ struct BandSpec {
 
 struct PanelSpec {
   std::string title, xlabel, ylabel;
-  bool xy = false;     // an XY plot with equal aspect, instead of signals against time
-  std::string scene;   // XY panels: a scene file (tree rows, obstacles) drawn under the series; absolute path
+  bool xy = false;  // an XY plot with equal aspect, instead of signals against time
+  // XY panels: a file the program that draws the plots draws under the series (trellis reads it as a scene file,
+  // blocks/world/scene/orchard_scene.h); absolute path, "" for none.
+  std::string background;
+  // XY panels: records with fields x, y and r_safe (an obstacle list), each drawn by name as its safe circle and,
+  // when it moves, its path.
+  std::optional<PortRef> obstacles;
   double height_scale = 1.0;
   std::vector<SeriesSpec> series;
   std::vector<BandSpec> bands;

@@ -106,7 +106,8 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
         if (!q.xlabel.empty()) panel["xlabel"] = q.xlabel;
         if (!q.ylabel.empty()) panel["ylabel"] = q.ylabel;
         if (q.xy) panel["xy"] = true;
-        if (!q.scene.empty()) panel["scene"] = q.scene;
+        if (!q.background.empty()) panel["background"] = q.background;
+        if (q.obstacles) panel["obstacles"] = q.obstacles->str();
         if (q.height_scale != 1.0) panel["height"] = param_to_yaml(q.height_scale);
         YAML::Node series(YAML::NodeType::Sequence);
         for (const SeriesSpec& s : q.series) {

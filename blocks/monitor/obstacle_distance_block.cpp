@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "blocks/monitor/monitors.h"
+#include "blocks/library/signal_layouts.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -12,7 +13,7 @@ class ObstacleDistanceBlock final : public Block {
  public:
   ObstacleDistanceBlock(const Params&, Declarations& d) {
     position_ = d.input("position", 2, "robot position [x, y] (m), e.g. robot.pose[0:2]");
-    obstacles_ = d.input("obstacles", kInheritedWidth, "[x, y, vx, vy, r_safe] per slot; r_safe <= 0: absent");
+    obstacles_ = d.input("obstacles", layouts::obstacles(), "[x, y, vx, vy, r_safe] per slot; r_safe <= 0: absent");
     active_ = d.optional_input("active", 1,
                                "the CBF's active flag (I > J, non-zero); unconnected: always active (dis2obs = q)");
     dis2obs_ = d.output("dis2obs", 1, "Eq. (48): 0 while the CBF is inactive, else q of the nearest obstacle (m^2)");

@@ -52,7 +52,7 @@ plots:
     panels:
       - title: Trajectory
         xy: true
-        scene: shared_control_line_scene.yaml
+        background: shared_control_line_scene.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.5

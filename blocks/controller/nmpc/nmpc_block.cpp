@@ -23,6 +23,7 @@
 #include "blocks/controller/nmpc/solver.h"
 #include "runtime/metrics.h"
 #include "runtime/percentile.h"
+#include "blocks/library/signal_layouts.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -93,10 +94,10 @@ class NmpcBlock final : public Block {
     rows_.assign(capacity_, 0);
     const int N = params_.horizon;
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)], the x_0 of (44b)");
-    window_ = d.input("window", kInheritedWidth,
+    window_ = d.input("window", layouts::reference_window(),
                       "reference over the horizon, [T_s, (x_d, y_d, psi_d, u_d, r_d) for k = 0..N] "
                       "(reference.waypoints_horizon's 'window')");
-    obstacles_ = d.optional_input("obstacles", kInheritedWidth,
+    obstacles_ = d.optional_input("obstacles", layouts::obstacles(),
                                   "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot, r_safe <= 0: absent "
                                   "(unconnected: no obstacles); predicted with constant velocity");
     u_ = d.output("u", 2, "the first input of the optimal plan [u (m/s), r (rad/s)], within the bounds");

@@ -13,6 +13,7 @@
 #include "blocks/controller/reference/waypoint_block_params.h"
 #include "blocks/controller/reference/waypoint_reference.h"
 #include "blocks/library/law_params.h"
+#include "blocks/library/signal_layouts.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -31,7 +32,7 @@ class WaypointsHorizonBlock final : public Block {
     pose_d_ = d.output("pose_d", 3, "[x_d (m), y_d (m), psi_d (rad, wrapped)] at h (as reference.waypoints)");
     rates_ = d.output("rates", 2, "feed-forward [u_d (m/s), r_d (rad/s)] at h, times dh/dt (as reference.waypoints)");
     finished_ = d.output("finished", 1, "1 once the reference holds the last waypoint, else 0");
-    window_ = d.output("window", 1 + 5 * (horizon_ + 1),
+    window_ = d.output("window", layouts::reference_window(horizon_ + 1),
                        "[T_s (s), then per stage k = 0..N: x_d (m), y_d (m), psi_d (rad), u_d (m/s), r_d (rad/s)] "
                        "at h + k T_s dh/dt, rates times dh/dt");
   }

@@ -10,6 +10,7 @@
 
 #include "blocks/controller/safety/cbf.h"
 #include "blocks/library/law_params.h"
+#include "blocks/library/signal_layouts.h"
 #include "runtime/registry.h"
 
 namespace trellis {
@@ -25,7 +26,7 @@ class CbfBlock final : public Block {
     wrappers::throw_if_invalid(params_);
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)]");
     u_c_ = d.input("u_c", 2, "tracking command [u (m/s), r (rad/s)] the barrier judges (u_lambda)");
-    obstacles_ = d.input("obstacles", kInheritedWidth,
+    obstacles_ = d.input("obstacles", layouts::obstacles(),
                          "5 per obstacle: [x (m), y (m), vx (m/s), vy (m/s), r_safe (m)]; r_safe <= 0 marks an empty "
                          "slot; at most 16 obstacles");
     u_o_ = d.output("u_o", 2, "avoidance input [u (m/s), r (rad/s)] of Eq. (32), added to u_c in Eq. (33)");

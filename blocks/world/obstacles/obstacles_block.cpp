@@ -1,12 +1,15 @@
-// world.obstacles: n obstacles as one vector [x, y, vx, vy, r_safe] * n: static, constant velocity from a
-// start position, or along waypoints at a constant speed; from parameters and/or a scene file. The motion laws
-// are in blocks/world/obstacles/obstacle_motion.h.
+// world.obstacles: n obstacles as one list of records [x, y, vx, vy, r_safe] (blocks/library/signal_layouts.h),
+// one name per record: static, constant velocity from a start position, or along waypoints at a constant speed;
+// from parameters and/or a scene file. The motion laws are in blocks/world/obstacles/obstacle_motion.h.
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "blocks/world/scene/orchard_scene.h"
+#include "blocks/library/signal_layouts.h"
 #include "blocks/library/time_window.h"
 #include "blocks/world/obstacles/obstacle_motion.h"
 #include "runtime/registry.h"
@@ -19,6 +22,19 @@ using laws::ObstacleSample;
 using laws::PathMotion;
 
 std::string row_text(Eigen::Index r) { return "row " + std::to_string(r); }
+
+// "Moving1, Moving2" -> {"Moving1", "Moving2"}; blanks around the names are dropped.
+std::vector<std::string> comma_separated(const std::string& text) {
+  std::vector<std::string> names;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    names.push_back(b == std::string::npos ? std::string() : item.substr(b, e - b + 1));
+  }
+  return names;
+}
 
 void require_positive_radius(const std::string& param, Eigen::Index r, double v) {
   if (!(v > 0.0)) throw ParamError(param, row_text(r) + ": r_safe = " + std::to_string(v) + " must be > 0");
@@ -35,22 +51,31 @@ class ObstaclesBlock final : public Block {
       } catch (const laws::SceneError& e) {
         throw ParamError("scene", e.what());
       }
-      for (const auto& o : scene.obstacles) linear_.push_back({o.x, o.y, 0.0, 0.0, o.safe_radius, 0.0});
+      for (const auto& o : scene.obstacles) {
+        linear_.push_back({o.x, o.y, 0.0, 0.0, o.safe_radius, 0.0});
+        name_next(o.name, "static", statics_);
+      }
       if (p.boolean("scene_moving")) {
-        for (const auto& o : scene.moving_obstacles) linear_.push_back({o.x, o.y, o.vx, o.vy, o.safe_radius, o.t_start});
+        for (const auto& o : scene.moving_obstacles) {
+          linear_.push_back({o.x, o.y, o.vx, o.vy, o.safe_radius, o.t_start});
+          name_next(o.name, "moving", movings_);
+        }
       }
     }
     const Eigen::MatrixXd& fixed = p.matrix("static");
     for (Eigen::Index r = 0; r < fixed.rows(); ++r) {
       require_positive_radius("static", r, fixed(r, 2));
       linear_.push_back({fixed(r, 0), fixed(r, 1), 0.0, 0.0, fixed(r, 2), 0.0});
+      name_next("", "static", statics_);
     }
     const Eigen::MatrixXd& moving = p.matrix("moving");
     for (Eigen::Index r = 0; r < moving.rows(); ++r) {
       require_positive_radius("moving", r, moving(r, 4));
       linear_.push_back({moving(r, 0), moving(r, 1), moving(r, 2), moving(r, 3), moving(r, 4), moving(r, 5)});
+      name_next("", "moving", movings_);
     }
     read_paths(p);
+    name_paths(p);
     const int n = static_cast<int>(linear_.size() + paths_.size());
     const auto capacity = p.integer("capacity");
     if (capacity > 0 && capacity < n) {
@@ -62,8 +87,10 @@ class ObstaclesBlock final : public Block {
       throw ParamError("", "no obstacles: give static, moving, paths or a scene with obstacles (or a capacity)");
     }
     read_windows(p);
-    obstacles_ = d.output("obstacles", 5 * slots_,
-                          "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot; r_safe = 0: absent");
+    for (int i = static_cast<int>(names_.size()); i < slots_; ++i) names_.push_back("slot" + std::to_string(i));
+    obstacles_ = d.output("obstacles", layouts::obstacles(names_),
+                          "one record [x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot, named; r_safe = 0: "
+                          "absent");
     count_ = d.output("count", 1, "number of present obstacles");
   }
 
@@ -93,6 +120,37 @@ class ObstaclesBlock final : public Block {
   }
 
  private:
+  // The next slot's name: the scene's, else the kind and its index among the obstacles of that kind.
+  void name_next(const std::string& given, const char* kind, int& index_of_kind) {
+    std::string name = given.empty() ? kind + std::to_string(index_of_kind) : given;
+    ++index_of_kind;
+    if (std::find(names_.begin(), names_.end(), name) != names_.end())
+      throw ParamError(given.empty() ? "" : "scene", "two obstacles are named '" + name + "'; record names must differ");
+    names_.push_back(std::move(name));
+  }
+
+  void name_paths(const Params& p) {
+    const std::string& text = p.text("path_names");
+    const std::vector<std::string> given = text.empty() ? std::vector<std::string>{} : comma_separated(text);
+    if (given.size() > paths_.size()) {
+      throw ParamError("path_names", std::to_string(given.size()) + " names for " + std::to_string(paths_.size()) +
+                                         " path obstacles (one row of path_motion each)");
+    }
+    int index = 0;
+    for (std::size_t i = 0; i < paths_.size(); ++i) {
+      const std::string name = i < given.size() ? given[i] : "";
+      if (i < given.size() && (name.empty() || name.find_first_of(" []:.") != std::string::npos ||
+                               std::isdigit(static_cast<unsigned char>(name[0])))) {
+        throw ParamError("path_names", "'" + name + "' is not a name (letters, digits, '_' and '-', not first a digit)");
+      }
+      try {
+        name_next(name, "path", index);
+      } catch (const ParamError& e) {
+        throw ParamError("path_names", e.what());
+      }
+    }
+  }
+
   void read_paths(const Params& p) {
     const Eigen::MatrixXd& points = p.matrix("paths");
     const Eigen::MatrixXd& motion = p.matrix("path_motion");
@@ -137,6 +195,8 @@ class ObstaclesBlock final : public Block {
   std::vector<PathMotion> paths_;
   std::vector<std::vector<laws::TimeWindow>> windows_;
   int slots_ = 0;
+  std::vector<std::string> names_;  // one per slot, the records' names
+  int statics_ = 0, movings_ = 0;   // obstacles of each kind named so far
   OutputPort obstacles_, count_;
 };
 
@@ -152,7 +212,11 @@ BlockType obstacles_type() {
           "reverses (path_end); its velocity is the speed along the current segment. `windows` rows "
           "{slot, t_on, t_off} make a slot present only in [t_on, t_off) (several rows per slot allowed); an absent "
           "or empty slot reads [x, y, 0, 0, 0] (r_safe = 0 is the convention for 'no obstacle here', as a tracker "
-          "with a varying count sends it). count is the number of present slots.",
+          "with a varying count sends it). count is the number of present slots. Each slot is a record named, in "
+          "this order of precedence: by the scene file (its obstacles' `name`), by `path_names` (path obstacles), "
+          "or by its kind and its index among the obstacles of that kind (static0, moving0, path1); empty slots "
+          "are slot<i> with i the slot index. Plots, metrics and logs address them by name: "
+          "obstacles.obstacles[Moving2].x.",
           {param::matrix("static", Eigen::MatrixXd(0, 3), "m", "static obstacles, rows {x, y, r_safe}")
                .columns_named({"x", "y", "r_safe"}),
            param::matrix("moving", Eigen::MatrixXd(0, 6), "m, m, m/s, m/s, m, s",
@@ -167,6 +231,8 @@ BlockType obstacles_type() {
            param::choice("path_end", "stop", {"stop", "loop", "reverse"}, "what path obstacles do at their last waypoint"),
            param::path("scene", "", "scene file whose obstacles (and moving_obstacles) come first"),
            param::boolean("scene_moving", true, "also take the scene's moving_obstacles"),
+           param::text("path_names", "", "names of the path obstacles, comma-separated, in path order "
+                                         "(\"Moving1, Moving2\"); unnamed ones are path<i>"),
            param::matrix("windows", Eigen::MatrixXd(0, 3), "-, s, s",
                          "presence windows, rows {slot, t_on, t_off}: the slot is present only in [t_on, t_off)")
                .columns_named({"slot", "t_on", "t_off"}),

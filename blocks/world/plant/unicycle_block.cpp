@@ -1,6 +1,7 @@
 // plant.unicycle: the robot's kinematics with matched disturbance, paper Eqs. (1), (2), (9).
 
 #include "blocks/library/angles.h"
+#include "blocks/library/signal_layouts.h"
 #include "blocks/world/plant/unicycle.h"
 #include "runtime/registry.h"
 
@@ -13,7 +14,7 @@ class UnicycleBlock final : public Block {
     u_ = d.input("u", 2, "command [u surge speed (m/s), r yaw rate (rad/s)]", Feedthrough::None);
     d_ = d.optional_input("d", 2, "matched disturbance [d_x (m/s), d_psi (rad/s)]; zero when unconnected",
                           Feedthrough::None);
-    pose_ = d.output("pose", 3, "[x (m), y (m), psi (rad, wrapped to (-pi, pi])]");
+    pose_ = d.output("pose", layouts::pose(), "[x (m), y (m), psi (rad, wrapped to (-pi, pi])]");
     d.continuous_states(3);
     d.sample_time(SampleTime::continuous(), /*user_may_override=*/false);
   }

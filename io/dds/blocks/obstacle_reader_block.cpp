@@ -4,6 +4,7 @@
 // radius). A message with a non-finite or out-of-range obstacle, or with more obstacles than the capacity, is
 // rejected whole and counted; the last valid list is held (or cleared, by choice) and ages until stale.
 
+#include "blocks/library/signal_layouts.h"
 #include "io/dds/blocks/endpoints.h"
 #include "runtime/registry.h"
 
@@ -26,7 +27,7 @@ class ObstacleReaderBlock final : public HeldSampleReaderBlock {
     limits_.max_radius = p.real("max_radius");
     held_.deadline_s = p.real("deadline");
     value_.assign(static_cast<std::size_t>(5 * capacity_), 0.0);
-    obstacles_ = d.output("obstacles", 5 * capacity_,
+    obstacles_ = d.output("obstacles", layouts::obstacle_slots(capacity_),
                           "[x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot; r_safe = 0: absent");
     count_ = d.output("count", 1, "number of present obstacles");
     declare_status_outputs(d, "list", "messages rejected so far");

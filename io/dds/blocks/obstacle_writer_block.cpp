@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "blocks/library/signal_layouts.h"
 #include "io/dds/blocks/endpoints.h"
 #include "runtime/registry.h"
 
@@ -21,7 +22,7 @@ class ObstacleWriterBlock final : public Block {
         margin_(p.real("margin")),
         frame_id_(p.text("frame_id")),
         prefix_(metric_prefix(topic_)) {
-    obstacles_ = d.input("obstacles", kInheritedWidth, "[x, y, vx, vy, r_safe] per slot; r_safe <= 0: absent");
+    obstacles_ = d.input("obstacles", layouts::obstacles(), "[x, y, vx, vy, r_safe] per slot; r_safe <= 0: absent");
     count_ = d.output("count", 1, "obstacles in the last message sent (-1: not sent)");
   }
 
