@@ -12,3 +12,6 @@ trellis_test(plot_axis_range_test SOURCES axis_range_test.cpp LIBS trellis_plot 
 trellis_test(plot_decimate_test SOURCES decimate_test.cpp LIBS trellis_plot LABELS plot)
 trellis_test(plot_clip_test SOURCES clip_test.cpp LIBS trellis_plot LABELS plot)
 trellis_test(plot_render_test SOURCES render_test.cpp LIBS trellis_plot trellis_plot_png_reader LABELS plot)
+# The CLI's figure model, from a short run of a shipped graph (runs from the repository root).
+trellis_test(plot_figures_test SOURCES figures_test.cpp ${PROJECT_SOURCE_DIR}/apps/trellis/plots.cpp
+             LIBS trellis_runtime trellis_blocks trellis_plot LABELS plot)

@@ -1,5 +1,5 @@
 trellis_test(runtime_tests
-  SOURCES rational_test.cpp bad_graphs_test.cpp graph_loading_test.cpp scheduler_test.cpp basic_blocks_test.cpp
+  SOURCES rational_test.cpp bad_graphs_test.cpp signal_layout_test.cpp graph_loading_test.cpp scheduler_test.cpp basic_blocks_test.cpp
           support_blocks_test.cpp realtime_executor_test.cpp
   LIBS trellis_runtime trellis_blocks)
 

@@ -65,6 +65,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"wire_into_output.yaml", "8:5", "('y' is an output; a wire ends at an input)"},
         BadGraph{"wrong_sum_widths.yaml", "9:3", "inputs 'u1' (2 wide) and 'u2' (3 wide) of block 's'"},
         BadGraph{"width_checked_after_resolution.yaml", "7:3", "input 'obstacles' is 3 wide; expected 5 per obstacle"},
+        BadGraph{"layout_mismatch.yaml", "9:5",
+                 "layout mismatch: 'robot.pose' carries {x, y, psi} but input 'cbf.obstacles' of safety.cbf expects "
+                 "records {x, y, vx, vy, r_safe}"},
+        BadGraph{"unknown_record.yaml", "11:54",
+                 "'obstacles.obstacles[moving1].y' has no record 'moving1'; its records: static0, moving0"},
+        BadGraph{"unknown_field.yaml", "9:5", "'robot.pose.phi' has no field 'phi'; its fields: x, y, psi"},
+        BadGraph{"name_on_unstructured.yaml", "6:19", "'c.y.x' names a part of an unstructured signal"},
+        BadGraph{"panel_obstacles_not_records.yaml", "12:20",
+                 "a panel's 'obstacles' are records with fields x, y and r_safe; 'robot.pose' is {x, y, psi}"},
         BadGraph{"optional_width_from_nothing.yaml", "4:3",
                  "output 'probe.echo' takes its width from the optional input 'probe.u', which is not connected"}));
 
