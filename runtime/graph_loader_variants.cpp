@@ -88,6 +88,7 @@ void Loader::erase_blocks(const std::string& name, bool keep_wires_to_name) {
     for (PanelSpec& panel : p.panels) {
       std::erase_if(panel.series, [&](const SeriesSpec& x) { return gone(x.y) || (x.x && gone(*x.x)); });
       std::erase_if(panel.bands, [&](const BandSpec& b) { return gone(b.signal); });
+      if (panel.obstacles && gone(*panel.obstacles)) panel.obstacles.reset();
     }
   }
 }
