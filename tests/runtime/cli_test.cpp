@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -103,7 +104,16 @@ TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
   EXPECT_NE(row("controller.k_jx").find("1.5"), std::string::npos);
   EXPECT_NE(row("controller.k_jx").find("m/s"), std::string::npos);
   EXPECT_NE(row("controller.k_jx").find("--set controller.k_jx=1.2"), std::string::npos);
-  EXPECT_NE(row("controller.c").find("graphs/exp2a.yaml:61:10"), std::string::npos) << row("controller.c");
+  // Where exp2a.yaml sets c (its line, found in the file, column of the value).
+  std::ifstream exp2a("graphs/exp2a.yaml");
+  std::string text;
+  int c_line = 0;
+  for (int n = 1; std::getline(exp2a, text); ++n) {
+    if (text.find("      c: 0.7") == 0) c_line = n;
+  }
+  ASSERT_GT(c_line, 0);
+  EXPECT_NE(row("controller.c").find("graphs/exp2a.yaml:" + std::to_string(c_line) + ":10"), std::string::npos)
+      << row("controller.c");
   // The block parameters it feeds say so; a block parameter left at its default lists the default and range.
   EXPECT_NE(row("controller/blend.k_jx").find("<- controller.k_jx"), std::string::npos) << row("controller/blend.k_jx");
   EXPECT_NE(row("controller/tracker/lyap.k_x").find("graphs/subsystems/lyapunov_tracker.yaml:"), std::string::npos)
