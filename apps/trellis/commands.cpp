@@ -112,14 +112,22 @@ int blocks_command(const Options& o) {
       t->make(Params(&t->params, defaults), d);
       auto width = [](int w) { return w == kInheritedWidth ? std::string("inherited") : std::to_string(w); };
       std::printf("\nports (with default parameters):\n");
-      for (const auto& in : d.inputs())
+      // A structured port's layout on a line of its own, so that a user learns the names to address it by.
+      auto layout = [](const SignalLayout& l) {
+        if (l.structured()) std::printf("      %-14s layout %s\n", "", l.str().c_str());
+      };
+      for (const auto& in : d.inputs()) {
         std::printf("  in  %-14s width %-9s %s%s%s\n", in.name.c_str(), width(in.width).c_str(),
                     in.feedthrough == Feedthrough::Direct ? "direct feedthrough" : "no feedthrough",
                     in.optional ? ", optional" : "", in.doc.empty() ? "" : (": " + in.doc).c_str());
-      for (const auto& out : d.outputs())
+        layout(in.layout);
+      }
+      for (const auto& out : d.outputs()) {
         std::printf("  out %-14s width %-9s %s\n", out.name.c_str(),
                     (out.width_of_input >= 0 ? "as " + d.inputs()[out.width_of_input].name : width(out.width)).c_str(),
                     out.doc.c_str());
+        layout(out.layout);
+      }
       std::printf("sample time: %s%s\n", d.sample_time().str().c_str(),
                   d.sample_time_overridable() ? " (set with 'sample_time')" : " (fixed)");
       if (d.continuous_states() > 0) std::printf("continuous states: %d\n", d.continuous_states());

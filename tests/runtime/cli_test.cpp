@@ -72,6 +72,15 @@ TEST(Cli, BlocksListsAndDocumentsTypes) {
 }
 
 // Each parameter with its default (Table III's K for the CBF), kind, range, unit and doc.
+// Structured ports show their layout, so that a user learns the names to address them by.
+TEST(Cli, BlocksShowsTheLayoutOfStructuredPorts) {
+  const Result r = trellis("blocks safety.cbf");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("layout records {x, y, vx, vy, r_safe}"), std::string::npos) << r.output;
+  const Result pose = trellis("blocks plant.unicycle");
+  EXPECT_NE(pose.output.find("layout {x, y, psi}"), std::string::npos) << pose.output;
+}
+
 TEST(Cli, BlocksShowsEachParametersDefault) {
   const Result doc = trellis("blocks safety.cbf");
   EXPECT_EQ(doc.status, 0);
