@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "blocks/controller/reference/waypoint_reference.h"
+#include "blocks/controller/nmpc/params.h"
 #include "runtime/block_harness.h"
+#include "runtime/registry.h"
 #include "runtime/diagnostics.h"
 #include "runtime/metrics.h"
 #include "tests/nmpc/sim.h"
@@ -400,6 +403,20 @@ TEST(NmpcBlock, ChecksWidthsAndTheRate) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("expected 81"), std::string::npos) << e.what();
   }
+}
+
+// The block declares the solver's fields as the solver does (nmpc::param_specs()), plus its own three.
+TEST(NmpcBlock, DeclaresTheSolversFieldsAsTheSolverDoes) {
+  const BlockType* type = Registry::global().find("control.nmpc");
+  ASSERT_NE(type, nullptr);
+  for (const ParamSpec& spec : nmpc::param_specs()) {
+    const auto it = std::find_if(type->params.begin(), type->params.end(),
+                                 [&](const ParamSpec& p) { return p.name == spec.name; });
+    ASSERT_NE(it, type->params.end()) << spec.name;
+    EXPECT_EQ(it->describe_expected(), spec.describe_expected()) << spec.name;
+    EXPECT_EQ(it->default_value, spec.default_value) << spec.name;
+  }
+  EXPECT_EQ(type->params.size(), nmpc::param_specs().size() + 3);
 }
 
 TEST(NmpcBlock, InvalidParametersNameTheField) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "blocks/controller/nmpc/solver.h"
 #include "tests/nmpc/sim.h"
@@ -275,6 +276,29 @@ TEST(NmpcParams, EachInvalidFieldIsNamedWithItsRange) {
   const std::string msg = two.validate();
   EXPECT_NE(msg.find("horizon"), std::string::npos);
   EXPECT_NE(msg.find("r_max"), std::string::npos);
+}
+
+
+// The ranges are written once (nmpc::param_specs()): a value just outside a declared range, read into the struct as
+// the block reads it, is what validate() names, with the declaration's own words.
+TEST(NmpcParams, ValidateChecksTheDeclaredRanges) {
+  const std::vector<trellis::ParamSpec>& specs = param_specs();
+  int checked = 0;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const trellis::ParamSpec& spec = specs[i];
+    if (spec.kind != trellis::ParamKind::Real && spec.kind != trellis::ParamKind::Integer) continue;
+    const double outside = std::isfinite(spec.range.lo) ? spec.range.lo - 1.0 : spec.range.hi + 1.0;
+    std::vector<trellis::ParamValue> values;
+    for (const trellis::ParamSpec& s : specs) values.push_back(*s.default_value);
+    if (spec.kind == trellis::ParamKind::Integer) values[i] = static_cast<std::int64_t>(outside);
+    else values[i] = outside;
+    Params p;
+    read_params(trellis::Params(&specs, values), p);
+    const std::string msg = p.validate();
+    EXPECT_NE(msg.find("expected " + spec.describe_expected()), std::string::npos) << spec.name << ": " << msg;
+    ++checked;
+  }
+  EXPECT_GE(checked, 20);
 }
 
 }  // namespace

@@ -39,47 +39,23 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// The "<field> = <value>: expected <range>" lines of nmpc::Params::validate() as a ParamError on the first field.
-void throw_if_invalid(const nmpc::Params& p) {
-  const std::string errors = p.validate();
-  if (errors.empty()) return;
-  const std::string first = errors.substr(0, errors.find('\n'));
-  std::string field = first.substr(0, first.find_first_of(" ,:"));
-  if (field == "w_u") field = "w_s";  // the cross-field check names w_u, w_r, w_s together
-  if (field == "sample_time") field = "stage_period";
-  std::string message = errors;
-  std::replace(message.begin(), message.end(), '\n', ';');
-  throw ParamError(field, message);
-}
-
+// The block's parameters: the solver's declared fields (nmpc::param_specs(), the only place their ranges are
+// written; the loader has checked them) and the checks across fields, reported as a ParamError on the first
+// field named.
 nmpc::Params params_of(const Params& p) {
   nmpc::Params q;
-  q.horizon = static_cast<int>(p.integer("horizon"));
-  q.sample_time = p.real("stage_period");
-  q.substeps = static_cast<int>(p.integer("substeps"));
-  q.w_x = p.real("w_x");
-  q.w_y = p.real("w_y");
-  q.w_psi = p.real("w_psi");
-  q.w_u = p.real("w_u");
-  q.w_r = p.real("w_r");
-  q.w_s = p.real("w_s");
-  q.u_max = p.real("u_max");
-  q.r_max = p.real("r_max");
-  q.r_safe = p.real("r_safe");
-  q.max_obstacles = static_cast<int>(p.integer("max_obstacles"));
-  q.obstacle_penalty = p.real("obstacle_penalty");
-  q.mode = p.text("mode") == "rti" ? nmpc::Mode::kRti : nmpc::Mode::kSqp;
-  q.max_sqp_iterations = static_cast<int>(p.integer("max_sqp_iterations"));
-  q.max_qp_iterations = static_cast<int>(p.integer("max_qp_iterations"));
+  nmpc::read_params(p, q);
   // The budget is the solver's wall-clock cap only when enforced; otherwise the block just counts the calls that
   // exceed it (simulation: logs stay byte-identical under any machine load).
-  q.time_budget = p.boolean("enforce_time_budget") ? p.real("time_budget") : 1e300;
-  q.step_tolerance = p.real("step_tolerance");
-  q.qp_tolerance = p.real("qp_tolerance");
-  q.armijo = p.real("armijo");
-  q.min_step = p.real("min_step");
-  q.fallback_clearance_tolerance = p.real("fallback_clearance_tolerance");
-  throw_if_invalid(q);
+  if (!p.boolean("enforce_time_budget")) q.time_budget = 1e300;
+  const std::string errors = q.cross_field_errors();
+  if (!errors.empty()) {
+    std::string field = errors.substr(0, errors.find_first_of(" ,:"));
+    if (field == "w_u") field = "w_s";  // the check names w_u, w_r, w_s together
+    std::string message = errors;
+    std::replace(message.begin(), message.end(), '\n', ';');
+    throw ParamError(field, message);
+  }
   return q;
 }
 
@@ -337,61 +313,18 @@ class NmpcBlock final : public Block {
 };
 
 BlockType nmpc_type() {
-  const nmpc::Params d;  // Table II and the solver defaults (docs/nmpc.md)
-  const Interval nonneg = Interval::at_least(0.0);
-  std::vector<ParamSpec> params{
-      param::integer("horizon", d.horizon, "N, prediction intervals").in(Interval::closed(1, nmpc::kMaxHorizon)),
-      param::real("stage_period", d.sample_time, "s",
-                  "T_s of (44): the interval of the prediction grid (Params::sample_time; the call rate is the "
-                  "block's sample time)")
-          .in(Interval{0.0, 60.0, true, false}),
-      param::integer("substeps", d.substeps, "N_sub, RK4 steps per interval").in(Interval::closed(1, nmpc::kMaxSubsteps)),
-      param::real("w_x", d.w_x, "1/m^2", "x tracking weight (Table II)").in(nonneg),
-      param::real("w_y", d.w_y, "1/m^2", "y tracking weight (Table II)").in(nonneg),
-      param::real("w_psi", d.w_psi, "1/rad^2", "heading tracking weight, on the chord 2 sin(e/2) (Table II)").in(nonneg),
-      param::real("w_u", d.w_u, "s^2/m^2", "surge-speed tracking weight (Table II)").in(nonneg),
-      param::real("w_r", d.w_r, "s^2/rad^2", "yaw-rate tracking weight (Table II)").in(nonneg),
-      param::real("w_s", d.w_s, "", "input smoothing weight ||u_k - u_{k-1}||^2 (Table II)").in(nonneg),
-      param::real("u_max", d.u_max, "m/s", "|u| bound (Table II)").in(Interval::above(0.0)),
-      param::real("r_max", d.r_max, "rad/s", "|r| bound (Table II)").in(Interval::above(0.0)),
-      param::real("r_safe", d.r_safe, "m",
-                  "safe radius of (46) for every obstacle (Table II); the slots' own r_safe only says present")
-          .in(nonneg),
-      param::integer("max_obstacles", d.max_obstacles, "obstacles constrained per call (the nearest present ones)")
-          .in(Interval::closed(0, nmpc::kMaxObstacles)),
-      param::real("obstacle_penalty", d.obstacle_penalty, "1/m^2",
-                  "exact L1 penalty on the violation of (46) (soft constraint)")
-          .in(Interval::above(0.0)),
-      param::choice("mode", "sqp", {"sqp", "rti"},
-                    "sqp: SQP to convergence (or the caps); rti: one Gauss-Newton QP step per call"),
-      param::integer("max_sqp_iterations", d.max_sqp_iterations, "QPs per call (0: none, the call falls back)")
-          .in(Interval::closed(0, 1000)),
-      param::integer("max_qp_iterations", d.max_qp_iterations, "interior-point iterations per QP")
-          .in(Interval::closed(1, 1000)),
-      param::real("time_budget", d.time_budget, "s",
-                  "wall-clock cap per call (steady_clock), when enforced: a timed-out call applies its last "
-                  "acceptable iterate or falls back. Calls over it are counted either way")
-          .in(nonneg),
-      param::boolean("enforce_time_budget", true,
-                     "true: the solver stops at time_budget (real time; a timeout depends on the machine's load, so "
-                     "logs may differ between runs); false: no wall-clock cap, only the iteration caps (simulation: "
-                     "byte-identical logs)"),
-      param::real("step_tolerance", d.step_tolerance, "", "SQP converged when ||d||_inf <= this (m/s, rad/s)")
-          .in(Interval::above(0.0)),
-      param::real("qp_tolerance", d.qp_tolerance, "", "interior-point tolerance").in(Interval::closed(1e-14, 1e-2)),
-      param::real("armijo", d.armijo, "", "line-search sufficient-decrease constant").in(Interval{0.0, 0.5, true, true}),
-      param::real("min_step", d.min_step, "", "smallest line-search step").in(Interval{0.0, 1.0, true, false}),
-      param::real("fallback_clearance_tolerance", d.fallback_clearance_tolerance, "m",
-                  "a non-converged or shifted plan is acceptable if no predicted clearance is short by more")
-          .in(nonneg),
-      param::integer("timing_capacity", 100000,
-                     "per-call solve times kept for the medians of metrics.json (preallocated; beyond it the most "
-                     "recent calls are kept)")
-          .in(Interval::closed(1, 100000000)),
-      param::text("metrics_prefix", "",
-                  "prepended to the names this block reports in metrics.json (a graph with two NMPC blocks gives "
-                  "one of them a prefix; metric names are not per block)"),
-  };
+  std::vector<ParamSpec> params = nmpc::param_specs();
+  params.push_back(param::boolean(
+      "enforce_time_budget", true,
+      "true: the solver stops at time_budget (real time; a timeout depends on the machine's load, so logs may differ "
+      "between runs); false: no wall-clock cap, only the iteration caps (simulation: byte-identical logs)"));
+  params.push_back(param::integer("timing_capacity", 100000,
+                                  "per-call solve times kept for the medians of metrics.json (preallocated; beyond it "
+                                  "the most recent calls are kept)")
+                       .in(Interval::closed(1, 100000000)));
+  params.push_back(param::text("metrics_prefix", "",
+                               "prepended to the names this block reports in metrics.json (a graph with two NMPC "
+                               "blocks gives one of them a prefix; metric names are not per block)"));
   return {"control.nmpc",
           "NMPC trajectory tracker with obstacle constraints (Sec. IV-E, Eqs. (44)-(46), Table II).",
           "Single-shooting NMPC over the unicycle: horizon N intervals of T_s, RK4 with N_sub sub-steps, cost (45) "

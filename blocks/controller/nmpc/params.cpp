@@ -1,77 +1,143 @@
 #include "blocks/controller/nmpc/params.h"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <variant>
 
 namespace trellis::nmpc {
 namespace {
 
-class Checker {
- public:
-  void integer(const char* name, int value, int lo, int hi) {
-    if (value < lo || value > hi) {
-      out_ << name << " = " << value << ": expected an integer in [" << lo << ", " << hi << "]\n";
-    }
-  }
-  // lo_open: value must be > lo (else >= lo). hi may be +inf (allowed only if allow_inf).
-  void real(const char* name, double value, double lo, bool lo_open, double hi, bool allow_inf, const char* range) {
-    bool ok = !std::isnan(value);
-    if (ok && std::isinf(value)) ok = allow_inf && value > 0;
-    if (ok && std::isfinite(value)) ok = (lo_open ? value > lo : value >= lo) && value <= hi;
-    if (!ok) out_ << name << " = " << value << ": expected " << range << "\n";
-  }
-  void fail(const std::string& message) { out_ << message << "\n"; }
-  std::string str() const {
-    std::string s = out_.str();
-    if (!s.empty()) s.pop_back();
-    return s;
-  }
-
- private:
-  std::ostringstream out_;
+// One declared field: the member it fills, its name in validate()'s messages (the member's), and its declaration.
+struct Field {
+  const char* member_name;
+  std::variant<int Params::*, double Params::*> member;
+  ParamSpec spec;
+  bool infinity_allowed = false;  // time_budget: +inf means no budget (a graph cannot write it, a caller can)
 };
 
-constexpr double kHuge = 1e300;
+const std::vector<Field>& fields() {
+  const Params d;  // Table II and the solver defaults (docs/nmpc.md)
+  const Interval nonneg = Interval::at_least(0.0);
+  static const std::vector<Field> table = {
+      {"horizon", &Params::horizon,
+       param::integer("horizon", d.horizon, "N, prediction intervals").in(Interval::closed(1, kMaxHorizon))},
+      {"sample_time", &Params::sample_time,
+       param::real("stage_period", d.sample_time, "s",
+                   "T_s of (44): the interval of the prediction grid (Params::sample_time; the call rate is the "
+                   "block's sample time)")
+           .in(Interval{0.0, 60.0, true, false})},
+      {"substeps", &Params::substeps,
+       param::integer("substeps", d.substeps, "N_sub, RK4 steps per interval").in(Interval::closed(1, kMaxSubsteps))},
+      {"w_x", &Params::w_x, param::real("w_x", d.w_x, "1/m^2", "x tracking weight (Table II)").in(nonneg)},
+      {"w_y", &Params::w_y, param::real("w_y", d.w_y, "1/m^2", "y tracking weight (Table II)").in(nonneg)},
+      {"w_psi", &Params::w_psi,
+       param::real("w_psi", d.w_psi, "1/rad^2", "heading tracking weight, on the chord 2 sin(e/2) (Table II)")
+           .in(nonneg)},
+      {"w_u", &Params::w_u, param::real("w_u", d.w_u, "s^2/m^2", "surge-speed tracking weight (Table II)").in(nonneg)},
+      {"w_r", &Params::w_r, param::real("w_r", d.w_r, "s^2/rad^2", "yaw-rate tracking weight (Table II)").in(nonneg)},
+      {"w_s", &Params::w_s,
+       param::real("w_s", d.w_s, "", "input smoothing weight ||u_k - u_{k-1}||^2 (Table II)").in(nonneg)},
+      {"u_max", &Params::u_max, param::real("u_max", d.u_max, "m/s", "|u| bound (Table II)").in(Interval::above(0.0))},
+      {"r_max", &Params::r_max,
+       param::real("r_max", d.r_max, "rad/s", "|r| bound (Table II)").in(Interval::above(0.0))},
+      {"r_safe", &Params::r_safe,
+       param::real("r_safe", d.r_safe, "m",
+                   "safe radius of (46) for every obstacle (Table II); the slots' own r_safe only says present")
+           .in(nonneg)},
+      {"max_obstacles", &Params::max_obstacles,
+       param::integer("max_obstacles", d.max_obstacles, "obstacles constrained per call (the nearest present ones)")
+           .in(Interval::closed(0, kMaxObstacles))},
+      {"obstacle_penalty", &Params::obstacle_penalty,
+       param::real("obstacle_penalty", d.obstacle_penalty, "1/m^2",
+                   "exact L1 penalty on the violation of (46) (soft constraint)")
+           .in(Interval::above(0.0))},
+      {"max_sqp_iterations", &Params::max_sqp_iterations,
+       param::integer("max_sqp_iterations", d.max_sqp_iterations, "QPs per call (0: none, the call falls back)")
+           .in(Interval::closed(0, 1000))},
+      {"max_qp_iterations", &Params::max_qp_iterations,
+       param::integer("max_qp_iterations", d.max_qp_iterations, "interior-point iterations per QP")
+           .in(Interval::closed(1, 1000))},
+      {"time_budget", &Params::time_budget,
+       param::real("time_budget", d.time_budget, "s",
+                   "wall-clock cap per call (steady_clock), when enforced: a timed-out call applies its last "
+                   "acceptable iterate or falls back. Calls over it are counted either way")
+           .in(nonneg),
+       true},
+      {"step_tolerance", &Params::step_tolerance,
+       param::real("step_tolerance", d.step_tolerance, "", "SQP converged when ||d||_inf <= this (m/s, rad/s)")
+           .in(Interval::above(0.0))},
+      {"qp_tolerance", &Params::qp_tolerance,
+       param::real("qp_tolerance", d.qp_tolerance, "", "interior-point tolerance").in(Interval::closed(1e-14, 1e-2))},
+      {"armijo", &Params::armijo,
+       param::real("armijo", d.armijo, "", "line-search sufficient-decrease constant").in(Interval{0.0, 0.5, true, true})},
+      {"min_step", &Params::min_step,
+       param::real("min_step", d.min_step, "", "smallest line-search step").in(Interval{0.0, 1.0, true, false})},
+      {"fallback_clearance_tolerance", &Params::fallback_clearance_tolerance,
+       param::real("fallback_clearance_tolerance", d.fallback_clearance_tolerance, "m",
+                   "a non-converged or shifted plan is acceptable if no predicted clearance is short by more")
+           .in(nonneg)},
+  };
+  return table;
+}
+
+double value_of(const Field& f, const Params& p) {
+  return std::visit([&](auto member) { return static_cast<double>(p.*member); }, f.member);
+}
 
 }  // namespace
 
-std::string Params::validate() const {
-  Checker c;
-  c.integer("horizon", horizon, 1, kMaxHorizon);
-  c.real("sample_time", sample_time, 0.0, true, 60.0, false, "a finite value in (0, 60] s");
-  c.integer("substeps", substeps, 1, kMaxSubsteps);
-  c.real("w_x", w_x, 0.0, false, kHuge, false, "a finite value >= 0");
-  c.real("w_y", w_y, 0.0, false, kHuge, false, "a finite value >= 0");
-  c.real("w_psi", w_psi, 0.0, false, kHuge, false, "a finite value >= 0");
-  c.real("w_u", w_u, 0.0, false, kHuge, false, "a finite value >= 0");
-  c.real("w_r", w_r, 0.0, false, kHuge, false, "a finite value >= 0");
-  c.real("w_s", w_s, 0.0, false, kHuge, false, "a finite value >= 0");
-  if (std::isfinite(w_u) && std::isfinite(w_r) && std::isfinite(w_s) && w_s <= 0.0 && (w_u <= 0.0 || w_r <= 0.0)) {
-    c.fail("w_u, w_r, w_s = " + std::to_string(w_u) + ", " + std::to_string(w_r) + ", " + std::to_string(w_s) +
-           ": expected w_s > 0, or both w_u > 0 and w_r > 0 (the QP Hessian must be positive definite)");
+const std::vector<ParamSpec>& param_specs() {
+  static const std::vector<ParamSpec> specs = [] {
+    std::vector<ParamSpec> s;
+    for (const Field& f : fields()) s.push_back(f.spec);
+    s.push_back(param::choice("mode", to_string(Params{}.mode), {"sqp", "rti"},
+                              "sqp: SQP to convergence (or the caps); rti: one Gauss-Newton QP step per call"));
+    return s;
+  }();
+  return specs;
+}
+
+void read_params(const trellis::Params& values, Params& out) {
+  for (const Field& f : fields()) {
+    if (const auto* m = std::get_if<int Params::*>(&f.member)) {
+      out.*(*m) = static_cast<int>(values.integer(f.spec.name));
+    } else {
+      out.*std::get<double Params::*>(f.member) = values.real(f.spec.name);
+    }
   }
-  c.real("u_max", u_max, 0.0, true, kHuge, false, "a finite value > 0 m/s");
-  c.real("r_max", r_max, 0.0, true, kHuge, false, "a finite value > 0 rad/s");
-  c.real("r_safe", r_safe, 0.0, false, kHuge, false, "a finite value >= 0 m");
-  c.integer("max_obstacles", max_obstacles, 0, kMaxObstacles);
-  c.real("obstacle_penalty", obstacle_penalty, 0.0, true, kHuge, false, "a finite value > 0");
-  if (mode != Mode::kSqp && mode != Mode::kRti) c.fail("mode: expected sqp or rti");
+  out.mode = values.text("mode") == "rti" ? Mode::kRti : Mode::kSqp;
+}
+
+std::string Params::validate() const {
+  std::ostringstream out;
+  for (const Field& f : fields()) {
+    const double v = value_of(f, *this);
+    const bool ok = f.spec.admits(v) || (f.infinity_allowed && v == INFINITY);
+    if (!ok) out << f.member_name << " = " << v << ": expected " << f.spec.describe_expected() << "\n";
+  }
+  std::string errors = out.str() + cross_field_errors();
+  if (!errors.empty() && errors.back() == '\n') errors.pop_back();
+  return errors;
+}
+
+std::string Params::cross_field_errors() const {
+  std::ostringstream out;
+  if (std::isfinite(w_u) && std::isfinite(w_r) && std::isfinite(w_s) && w_s <= 0.0 && (w_u <= 0.0 || w_r <= 0.0)) {
+    out << "w_u, w_r, w_s = " << w_u << ", " << w_r << ", " << w_s
+        << ": expected w_s > 0, or both w_u > 0 and w_r > 0 (the QP Hessian must be positive definite)\n";
+  }
+  if (mode != Mode::kSqp && mode != Mode::kRti) out << "mode: expected sqp or rti\n";
   if (call_period != 0.0) {
     const double span = horizon * sample_time;
-    c.real("call_period", call_period, 0.0, true, std::isfinite(span) ? span : 0.0, false,
-           "0 (= sample_time) or a value in (0, horizon * sample_time] s");
+    if (!(call_period > 0.0 && call_period <= span)) {
+      out << "call_period = " << call_period << ": expected 0 (= sample_time) or a value in (0, horizon * sample_time = "
+          << span << "] s\n";
+    }
   }
-  c.integer("max_sqp_iterations", max_sqp_iterations, 0, 1000);
-  c.integer("max_qp_iterations", max_qp_iterations, 1, 1000);
-  c.real("time_budget", time_budget, 0.0, false, kHuge, true, "a value >= 0 s (inf for no budget)");
-  c.real("step_tolerance", step_tolerance, 0.0, true, kHuge, false, "a finite value > 0");
-  c.real("qp_tolerance", qp_tolerance, 1e-14, false, 1e-2, false, "a value in [1e-14, 1e-2]");
-  c.real("armijo", armijo, 0.0, true, 0.5, false, "a value in (0, 0.5)");
-  if (armijo == 0.5) c.fail("armijo = 0.5: expected a value in (0, 0.5)");
-  c.real("min_step", min_step, 0.0, true, 1.0, false, "a value in (0, 1]");
-  c.real("fallback_clearance_tolerance", fallback_clearance_tolerance, 0.0, false, kHuge, false,
-         "a finite value >= 0 m");
-  return c.str();
+  std::string errors = out.str();
+  if (!errors.empty()) errors.pop_back();
+  return errors;
 }
 
 const char* to_string(Mode mode) {

@@ -4,6 +4,9 @@
 // docs/nmpc.md.
 
 #include <string>
+#include <vector>
+
+#include "runtime/param.h"
 
 namespace trellis::nmpc {
 
@@ -57,9 +60,20 @@ struct Params {
   double fallback_clearance_tolerance = 0.02;  // a non-converged or fallback trajectory is valid if no predicted
                                                // clearance is below r_safe by more than this [m]
 
-  // Empty if valid; otherwise one line per invalid field: "<field> = <value>: expected <range>".
+  // Empty if valid; otherwise one line per invalid field: "<field> = <value>: expected <range>" for a value
+  // outside its declaration (param_specs()), then what no single range can say (cross_field_errors()).
   std::string validate() const;
+  // Only the checks across fields (the QP Hessian's weights, the mode, call_period against the horizon): what is
+  // left once the loader has checked every declared field against its range.
+  std::string cross_field_errors() const;
 };
+
+// The declaration of every field a graph sets (kind, unit, default from Params{}, valid range, doc), under the
+// names a graph uses (`stage_period` for sample_time): the one place the ranges are written. control.nmpc's
+// registry entry is made from it, and validate() checks a struct filled in C++ against it.
+const std::vector<ParamSpec>& param_specs();
+// The declared fields from checked parameter values (the block's constructor).
+void read_params(const trellis::Params& values, Params& out);
 
 const char* to_string(Mode mode);
 
