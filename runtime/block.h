@@ -64,6 +64,11 @@ struct OutputDecl {
   int width_of_input = -1;  // >= 0: the output has the (resolved) width and layout of that input
   std::string doc;
   SignalLayout layout;  // named fields and records (unstructured: a plain vector)
+  // The simulator stops a run at the first NaN or infinity a block outputs (runtime/simulator.h), except what
+  // the port declares as a legitimate value: +-inf (an age before the first sample, "no obstacle") or NaN (a
+  // stamp or estimate that does not exist yet).
+  bool may_be_infinite = false;
+  bool may_be_nan = false;
 };
 
 // Time of a call. `k` is the major step index (in solver evaluations, the index of the step being integrated).
@@ -87,6 +92,9 @@ class Declarations {
   InputPort optional_input(std::string name, SignalLayout expected, std::string doc,
                            Feedthrough ft = Feedthrough::Direct);
   OutputPort output(std::string name, SignalLayout layout, std::string doc);
+  // The output may hold +-inf, or NaN, as a meaningful value (OutputDecl); any other non-finite value stops a run.
+  void may_be_infinite(OutputPort p) { outputs_[static_cast<std::size_t>(p.index)].may_be_infinite = true; }
+  void may_be_nan(OutputPort p) { outputs_[static_cast<std::size_t>(p.index)].may_be_nan = true; }
   void continuous_states(int n) { continuous_states_ = n; }
   void discrete_states(int n) { discrete_states_ = n; }
   // As many discrete states as the (resolved) width of an input.

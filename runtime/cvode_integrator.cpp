@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,14 @@
 
 namespace trellis {
 namespace {
+
+// CVodeGetReturnFlagName mallocs the name it returns; the caller frees it.
+std::string return_flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string text = name != nullptr ? name : "flag " + std::to_string(flag);
+  std::free(name);
+  return text;
+}
 
 class CvodeIntegrator final : public Integrator {
  public:
@@ -73,7 +82,7 @@ class CvodeIntegrator final : public Integrator {
     const int flag = CVode(memory_, t_next, y_, &reached, CV_NORMAL);
     if (flag < 0) {
       throw std::runtime_error("CVODE failed integrating from t = " + std::to_string(t_) + " s to " +
-                               std::to_string(t_next) + " s: " + CVodeGetReturnFlagName(flag) +
+                               std::to_string(t_next) + " s: " + return_flag_name(flag) +
                                (last_error_[0] ? std::string(" (") + last_error_ + ")" : std::string()));
     }
     t_ = t_next;

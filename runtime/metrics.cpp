@@ -2,9 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "runtime/output_file.h"
 
 namespace trellis {
 namespace {
@@ -68,11 +70,7 @@ std::string MetricsReport::to_json() const {
   return out + "}\n";
 }
 
-void MetricsReport::write_json(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
-  out << to_json();
-}
+void MetricsReport::write_json(const std::string& path) const { write_file_atomically(path, to_json()); }
 
 SignalMetrics::SignalMetrics(const CompiledGraph& graph) : graph_(graph), accumulators_(graph.metrics.size()) {}
 

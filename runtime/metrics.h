@@ -24,7 +24,7 @@ class MetricsReport {
   const std::vector<std::pair<std::string, Value>>& entries() const { return entries_; }
   const Value* find(const std::string& name) const;
   std::string to_json() const;  // one object, numbers that read back exactly, NaN and infinity as null
-  void write_json(const std::string& path) const;
+  void write_json(const std::string& path) const;  // through PATH.partial; throws OutputError
 
  private:
   std::vector<std::pair<std::string, Value>> entries_;

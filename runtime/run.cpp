@@ -1,11 +1,15 @@
 #include "runtime/run.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
-#include <fstream>
 
 #include "runtime/graph_writer.h"
+#include "runtime/input_file.h"
+#include "runtime/output_file.h"
 #include "runtime/percentile.h"
 #include "runtime/signal_log.h"
 #include "runtime/simulator.h"
@@ -13,26 +17,76 @@
 namespace trellis {
 namespace {
 
-// Writes graph.yaml and opens the log; the caller runs the ticks.
+namespace fs = std::filesystem;
+
+std::string path_in(const std::string& dir, const std::string& file) { return (fs::path(dir) / file).string(); }
+
+// Whether a figure's file name stays inside the run folder (only such files are ever removed).
+bool inside_run_folder(const std::string& file) {
+  const fs::path p = fs::path(file).lexically_normal();
+  return !p.empty() && p.is_relative() && *p.begin() != "..";
+}
+
+// The figures an earlier run's graph.yaml names; none when it is not a graph that a run wrote.
+std::vector<std::string> figures_of_earlier_run(const std::string& graph_yaml) {
+  std::string why;
+  const std::optional<std::string> text = read_input_file(graph_yaml, why);
+  if (!text) return {};
+  std::vector<std::string> files;
+  try {
+    const YAML::Node root = YAML::Load(*text);
+    if (!root.IsMap() || !root["plots"].IsSequence()) return {};
+    for (const YAML::Node& plot : root["plots"])
+      if (plot.IsMap() && plot["file"].IsScalar()) files.push_back(plot["file"].Scalar());
+  } catch (const YAML::Exception&) {
+    return {};
+  }
+  return files;
+}
+
+std::string signal_name(int sig) {
+  if (sig == SIGINT) return "SIGINT";
+  if (sig == SIGTERM) return "SIGTERM";
+  return "signal " + std::to_string(sig);
+}
+
+// Prepares the run folder and writes graph.yaml; opens the log (as signals.csv.partial); the caller runs the
+// ticks, then finish() completes the files.
 class RunOutputs {
  public:
   RunOutputs(CompiledGraph& graph, const std::string& dir, Simulator& sim)
-      : graph_(graph), dir_(dir), log_(graph, open_log(graph, dir)), signal_metrics_(graph) {
+      : graph_(graph), dir_(dir), log_(graph, prepare(graph, dir)), signal_metrics_(graph) {
     sim.add_observer(&log_);
     sim.add_observer(&signal_metrics_);
   }
 
   CsvSignalLog& log() { return log_; }
 
-  // metrics.json: the run's own figures, the graph's reductions, and what blocks report.
-  void finish(RunResult& result, const Simulator& sim, std::vector<std::int64_t>& tick_ns, const std::string& failure,
-              const RealtimeStats* realtime) {
-    namespace fs = std::filesystem;
-    log_.flush();
+  // Closes the log and renames it to signals.csv (unless writing it failed), writes the figures of a completed
+  // run, and last metrics.json: the run's own figures, the graph's reductions, and what blocks report. A failure
+  // of any of these becomes `failure`, unless the run had failed already; throws RunError when metrics.json
+  // itself cannot be written.
+  void finish(RunResult& result, const Simulator& sim, std::vector<std::int64_t>& tick_ns, std::string& failure,
+              const RealtimeStats* realtime, const RunOptions& options) {
+    const std::string log_path = path_in(dir_, "signals.csv");
+    try {
+      log_.close();
+      commit_partial(log_path);
+    } catch (const OutputError& e) {
+      if (failure.empty()) failure = e.what();
+    }
+    if (failure.empty() && result.interrupted_by == 0 && options.write_figures) {
+      try {
+        options.write_figures(dir_);
+      } catch (const std::exception& e) {
+        failure = std::string("figures: ") + e.what();
+      }
+    }
     MetricsReport& m = result.metrics;
     m.set("graph", graph_.name);
-    m.set("status", failure.empty() ? std::string("completed") : std::string("failed"));
+    m.set("status", std::string(!failure.empty() ? "failed" : result.interrupted_by != 0 ? "interrupted" : "completed"));
     if (!failure.empty()) m.set("error", failure);
+    if (result.interrupted_by != 0) m.set("interrupted_by", signal_name(result.interrupted_by));
     m.set("ticks", result.ticks);
     m.set("sim_time_s", result.sim_time_s);
     m.set("wall_time_s", result.wall_time_s);
@@ -54,17 +108,26 @@ class RunOutputs {
     }
     signal_metrics_.report(m);
     for (const CompiledBlock& b : graph_.blocks) b.block->report(m);
-    m.write_json((fs::path(dir_) / "metrics.json").string());
+    try {
+      m.write_json(path_in(dir_, "metrics.json"));
+    } catch (const OutputError& e) {
+      throw RunError(failure.empty() ? std::string(e.what()) : failure + "; and " + e.what());
+    }
   }
 
  private:
-  static std::string open_log(CompiledGraph& graph, const std::string& dir) {
-    namespace fs = std::filesystem;
-    fs::create_directories(dir);
-    std::ofstream resolved(fs::path(dir) / "graph.yaml");
-    if (!resolved) throw RunError("cannot write '" + (fs::path(dir) / "graph.yaml").string() + "'");
-    resolved << resolved_graph_yaml(graph);
-    return (fs::path(dir) / "signals.csv").string();
+  // The folder, cleared of an earlier run, with graph.yaml; returns the path the log streams to.
+  static std::string prepare(CompiledGraph& graph, const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw RunError("cannot create the output folder '" + dir + "': " + ec.message());
+    remove_earlier_run(graph, dir);
+    try {
+      write_file_atomically(path_in(dir, "graph.yaml"), resolved_graph_yaml(graph));
+    } catch (const OutputError& e) {
+      throw RunError(e.what());
+    }
+    return partial_path(path_in(dir, "signals.csv"));
   }
 
   CompiledGraph& graph_;
@@ -75,7 +138,22 @@ class RunOutputs {
 
 }  // namespace
 
-RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir) {
+void remove_earlier_run(const CompiledGraph& graph, const std::string& dir) {
+  std::vector<std::string> files = {"signals.csv", "metrics.json", "graph.yaml"};
+  for (const std::string& f : figures_of_earlier_run(path_in(dir, "graph.yaml"))) files.push_back(f);
+  for (const PlotSpec& p : graph.spec.plots) files.push_back(p.file);
+  for (const std::string& f : files) {
+    if (!inside_run_folder(f)) continue;
+    const fs::path path = fs::path(dir) / f;
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(path, ec);
+    if (!fs::is_regular_file(status) && !fs::is_symlink(status)) continue;  // absent, or not a file a run wrote
+    if (!fs::remove(path, ec) && ec)
+      throw RunError("cannot remove the earlier run's '" + path.string() + "': " + ec.message());
+  }
+}
+
+RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   if (graph.runs_forever) {
     throw RunError("clock.duration is 'forever', which only a deployment runs (trellis deploy); for a simulation "
@@ -87,10 +165,12 @@ RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir) {
   tick_ns.reserve(static_cast<std::size_t>(graph.final_tick + 1));
 
   std::string failure;
+  int interrupted_by = 0;
   const auto start = Clock::now();
   try {
     sim.initialize();
     for (bool more = true; more;) {
+      if (options.interrupt != nullptr && (interrupted_by = options.interrupt->load()) != 0) break;
       const auto before = Clock::now();
       more = sim.step();
       tick_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - before).count());
@@ -103,7 +183,8 @@ RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir) {
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   result.ticks = static_cast<std::int64_t>(tick_ns.size());
   result.sim_time_s = result.ticks > 0 ? graph.time_of(result.ticks - 1) : 0.0;
-  outputs.finish(result, sim, tick_ns, failure, nullptr);
+  result.interrupted_by = interrupted_by;
+  outputs.finish(result, sim, tick_ns, failure, nullptr, options);
   if (!failure.empty()) throw RunError(failure);
   return result;
 }
@@ -129,7 +210,7 @@ RunResult run_realtime(CompiledGraph& graph, const std::string& output_dir, cons
   result.ticks = stats.ticks;
   result.sim_time_s = result.ticks > 0 ? graph.time_of(result.ticks - 1) : 0.0;
   std::vector<std::int64_t> no_samples;  // the executor's own statistics stand in for per-tick times
-  outputs.finish(result, sim, no_samples, failure, &stats);
+  outputs.finish(result, sim, no_samples, failure, &stats, RunOptions{});
   if (!failure.empty()) throw RunError(failure);
   return result;
 }

@@ -1,9 +1,14 @@
 #include "runtime/signal_log.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "runtime/output_file.h"
 
 namespace trellis {
 namespace {
@@ -16,16 +21,31 @@ constexpr std::size_t kMaxNumberChars = 32;
 CsvSignalLog::CsvSignalLog(const CompiledGraph& graph, const std::string& path)
     : graph_(graph), path_(path), buffer_(kBufferBytes) {
   file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) throw std::runtime_error("cannot write the signal log '" + path + "'");
+  if (file_ == nullptr) throw OutputError(path, errno);
   std::string header = "time";
   for (const auto& c : graph_.log_columns) header += "," + c.name;
   header += "\n";
-  std::fwrite(header.data(), 1, header.size(), file_);
+  // Buffered like the rows, so that a write error fails the run (and is recorded in metrics.json) rather than
+  // its start.
+  const std::size_t row_bound = (graph_.log_columns.size() + 1) * (kMaxNumberChars + 1) + 1;
+  buffer_.resize(std::max(kBufferBytes, header.size() + row_bound));
+  std::memcpy(buffer_.data(), header.data(), header.size());
+  used_ = header.size();
 }
 
 CsvSignalLog::~CsvSignalLog() {
-  flush();
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ == nullptr) return;
+  if (error_ == 0 && used_ > 0) std::fwrite(buffer_.data(), 1, used_, file_);
+  std::fclose(file_);
+}
+
+void CsvSignalLog::write(const char* data, std::size_t size) {
+  if (error_ != 0) throw OutputError(path_, error_);
+  errno = 0;
+  if (std::fwrite(data, 1, size, file_) != size || std::fflush(file_) != 0) {
+    error_ = errno != 0 ? errno : EIO;
+    throw OutputError(path_, error_);
+  }
 }
 
 void CsvSignalLog::put(double v) {
@@ -49,10 +69,21 @@ void CsvSignalLog::on_step(std::int64_t k, double t) {
 }
 
 void CsvSignalLog::flush() {
-  if (file_ == nullptr || used_ == 0) return;
-  std::fwrite(buffer_.data(), 1, used_, file_);
-  std::fflush(file_);
+  if (file_ == nullptr) return;
+  const std::size_t size = used_;
   used_ = 0;
+  write(buffer_.data(), size);
+}
+
+void CsvSignalLog::close() {
+  if (file_ == nullptr) return;
+  flush();
+  std::FILE* file = file_;
+  file_ = nullptr;
+  if (std::fclose(file) != 0) {
+    error_ = errno;
+    throw OutputError(path_, error_);
+  }
 }
 
 int SignalTable::column(const std::string& name) const {

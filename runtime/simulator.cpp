@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -12,6 +13,29 @@ namespace {
 
 constexpr int kContinuous = -1;
 constexpr int kConstant = -2;
+
+std::string listed(const double* v, int n) {
+  std::string text = "[";
+  for (int i = 0; i < n; ++i) {
+    char number[32];
+    const auto end = std::to_chars(number, number + sizeof number, v[i]).ptr;
+    text += (i > 0 ? ", " : "") + std::string(number, end);
+  }
+  return text + "]";
+}
+
+// Whether an element of graph.signals is read: by a block's input, the log (and so the plots, which are drawn
+// from it) or a metric. Unused outputs may hold anything.
+std::vector<char> used_signal_elements(const CompiledGraph& g) {
+  std::vector<char> used(g.signals.size(), 0);
+  auto mark = [&](int offset, int width) { std::fill_n(used.begin() + offset, width, 1); };
+  for (const CompiledBlock& b : g.blocks)
+    for (std::size_t i = 0; i < b.in_offset.size(); ++i)
+      if (b.in_writer[i] >= 0) mark(b.in_offset[i], b.in_width[i]);
+  for (const LoggedColumn& c : g.log_columns) mark(c.offset, 1);
+  for (const CompiledMetric& m : g.metrics) mark(m.offset, 1);
+  return used;
+}
 
 }  // namespace
 
@@ -25,6 +49,26 @@ Simulator::Simulator(CompiledGraph& graph) : graph_(graph) {
                                                                     : cb.rate);
   }
   hit_.assign(graph_.rates.size(), 0);
+
+  const std::vector<char> used = used_signal_elements(graph_);
+  for (int b : graph_.order) {
+    const CompiledBlock& cb = graph_.blocks[b];
+    for (std::size_t p = 0; p < cb.out_offset.size(); ++p) {
+      const OutputDecl& d = cb.decl.outputs()[p];
+      if (d.may_be_infinite && d.may_be_nan) continue;
+      const int begin = cb.out_offset[p], end = begin + cb.out_width[p];
+      for (int i = begin; i < end;) {
+        if (!used[i]) {
+          ++i;
+          continue;
+        }
+        int j = i;
+        while (j < end && used[j]) ++j;
+        finite_checks_.push_back({b, static_cast<int>(p), i, j - i, d.may_be_infinite, d.may_be_nan});
+        i = j;
+      }
+    }
+  }
 
   // The continuous part the integrator must re-evaluate: blocks with states, and every continuous block that
   // feeds them through direct-feedthrough paths (a state block reads all of its inputs in derivatives()).
@@ -100,6 +144,7 @@ bool Simulator::step() {
 
   for (std::size_t i = 0; i < ordered_.size(); ++i)
     if (active(i)) ordered_[i]->output(tick);
+  check_outputs_are_finite(t);
   for (StepObserver* o : observers_) o->on_step(k_, t);
   if (k_ == graph_.final_tick) {
     ++k_;
@@ -141,18 +186,41 @@ bool Simulator::inputs_of_continuous_part_changed() {
   return changed;
 }
 
+// One pass over the used outputs; a branch-free test per element (|v| <= max is false for NaN and +-inf), so
+// that the loop vectorises. Allocates nothing unless it fails.
+void Simulator::check_outputs_are_finite(double t) const {
+  const double* signals = graph_.signals.data();
+  constexpr double kMax = std::numeric_limits<double>::max();
+  for (std::size_t c = 0; c < finite_checks_.size(); ++c) {
+    const FiniteCheck& check = finite_checks_[c];
+    const double* v = signals + check.offset;
+    bool bad = false;
+    if (check.infinity_allowed) {
+      for (int i = 0; i < check.width; ++i) bad |= v[i] != v[i];
+    } else if (check.nan_allowed) {
+      for (int i = 0; i < check.width; ++i) bad |= std::fabs(v[i]) > kMax;
+    } else {
+      for (int i = 0; i < check.width; ++i) bad |= !(std::fabs(v[i]) <= kMax);
+    }
+    if (bad) report_non_finite(c, t);
+  }
+}
+
+void Simulator::report_non_finite(std::size_t c, double t) const {
+  const FiniteCheck& check = finite_checks_[c];
+  const CompiledBlock& b = graph_.blocks[static_cast<std::size_t>(check.block)];
+  const int port_offset = b.out_offset[static_cast<std::size_t>(check.port)];
+  const int port_width = b.out_width[static_cast<std::size_t>(check.port)];
+  char time[32];
+  const auto end = std::to_chars(time, time + sizeof time, t).ptr;
+  throw NonFiniteSignal("block '" + b.name + "' output '" + b.decl.outputs()[check.port].name + "' = " +
+                        listed(graph_.signals.data() + port_offset, port_width) + " is not finite at t = " +
+                        std::string(time, end) + " s");
+}
+
 // The first continuous block whose input or state is NaN or infinite, as "input 'robot.u' = [inf, 1] is not
 // finite"; empty when all are finite. Called on a solver failure only.
 std::string Simulator::non_finite_continuous_values() const {
-  auto listed = [](const double* v, int n) {
-    std::string text = "[";
-    for (int i = 0; i < n; ++i) {
-      char number[32];
-      const auto end = std::to_chars(number, number + sizeof number, v[i]).ptr;
-      text += (i > 0 ? ", " : "") + std::string(number, end);
-    }
-    return text + "]";
-  };
   auto finite = [](const double* v, int n) { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
   for (const CompiledBlock& b : graph_.blocks) {
     if (b.sample_time.kind != SampleTime::Kind::Continuous) continue;

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +47,20 @@ std::string describe_rates(const CompiledGraph& g) {
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested.store(true); }
 
+// The handler only records the signal; the run reads it once per tick. SA_RESETHAND: a second signal, should the
+// run not stop, ends the process the default way.
+std::atomic<int> interrupt_signal{0};
+extern "C" void record_interrupt(int sig) { interrupt_signal.store(sig); }
+
+void catch_interrupts() {
+  struct sigaction action {};
+  action.sa_handler = record_interrupt;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 }  // namespace
 
 int run_command(const Options& o) {
@@ -53,9 +68,18 @@ int run_command(const Options& o) {
   auto graph = load(o, status);
   if (!graph) return status;
   const std::string dir = o.output.empty() ? "out/" + graph->name : o.output;
+  catch_interrupts();
+  RunOptions options;
+  options.interrupt = &interrupt_signal;
+  if (o.plots) options.write_figures = [&](const std::string& run_dir) { render_plots(*graph, run_dir); };
   try {
-    const RunResult r = run_simulation(*graph, dir);
-    if (o.plots) render_plots(*graph, dir);
+    const RunResult r = run_simulation(*graph, dir, options);
+    if (r.interrupted_by != 0) {
+      const int sig = r.interrupted_by;
+      std::fprintf(stderr, "trellis: run interrupted by %s at t = %g s; what was logged is in %s/\n",
+                   sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : strsignal(sig), r.sim_time_s, dir.c_str());
+      return kInterruptedBase + r.interrupted_by;
+    }
     if (!o.quiet) {
       std::printf("%s: %lld ticks, %.3f s simulated in %.3f s wall (%.0fx real time) -> %s/\n", graph->name.c_str(),
                   static_cast<long long>(r.ticks), r.sim_time_s, r.wall_time_s,
@@ -63,7 +87,7 @@ int run_command(const Options& o) {
     }
     return kOk;
   } catch (const RunError& e) {
-    std::fprintf(stderr, "trellis: run failed %s\n(what was logged is in %s/)\n", e.what(), dir.c_str());
+    std::fprintf(stderr, "trellis: run failed: %s\n(what was logged is in %s/)\n", e.what(), dir.c_str());
     return kRunFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "trellis: %s\n", e.what());

@@ -11,7 +11,10 @@ namespace trellis::cli {
 inline constexpr int kOk = 0;
 inline constexpr int kUsage = 1;
 inline constexpr int kInvalidGraph = 2;
+inline constexpr int kInvalidValue = 2;  // an option's value out of its range
 inline constexpr int kRunFailed = 3;
+// A run stopped by a signal exits with 128 + its number, as a shell reports it: 130 for SIGINT, 143 for SIGTERM.
+inline constexpr int kInterruptedBase = 128;
 
 struct Options {
   std::vector<std::string> positional;

@@ -1,5 +1,6 @@
 // The trellis command line: run, check, params, blocks, draw, deploy, launch.
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,7 +19,9 @@ void usage(std::FILE* to) {
       "usage:\n"
       "  trellis run GRAPH.yaml [-o DIR] [--set BLOCK.PARAM=VALUE]... [-p PARAMS.yaml]... [--no-plots]\n"
       "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's PNG plots\n"
-      "      (DIR defaults to out/<graph name>)\n"
+      "      (DIR defaults to out/<graph name>; an earlier run's files there are removed first). Each file gets its\n"
+      "      name only once whole (until then NAME.partial). SIGINT/SIGTERM stop the run at the next tick, keep\n"
+      "      the log and write metrics.json with \"status\": \"interrupted\"\n"
       "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
       "  trellis params GRAPH.yaml [--set ...] [-p ...]  every tunable: override path, value, default, unit,\n"
       "                                                 range and where it was set\n"
@@ -30,8 +33,31 @@ void usage(std::FILE* to) {
       "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
       "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
       "      stop them in reverse order and report how each ended (docs/deploy.md)\n"
-      "exit status: 0 ok, 1 usage, 2 invalid graph, 3 run failed\n",
+      "exit status: 0 ok, 1 usage, 2 invalid graph or option value, 3 run failed (a block, the solver, a signal\n"
+      "  that is not finite, or an output that cannot be written), 130 run interrupted by SIGINT, 143 by SIGTERM\n",
       to);
+}
+
+// The value of --duration (s, in [0, 1e7]), --rt-priority (SCHED_FIFO, a whole number in [0, 99]; 0 leaves the
+// scheduler alone) or --cpu (a whole number in [0, 1023]); false, with a message, when it is not a number of
+// that range.
+bool read_deploy_option(const std::string& flag, const char* text, trellis::cli::Options& options) {
+  char* end = nullptr;
+  const double number = std::strtod(text, &end);
+  const bool duration = flag == "--duration";
+  const double high = duration ? 1e7 : flag == "--cpu" ? 1023 : 99;
+  const bool parsed = end != text && *end == '\0';
+  const bool whole = duration || std::floor(number) == number;
+  if (!parsed || !(number >= 0 && number <= high) || !whole) {
+    std::fprintf(stderr, "trellis: %s takes %s in [0, %g]%s, got '%s'\n", flag.c_str(),
+                 duration ? "a number of seconds" : "a whole number", high,
+                 duration ? "" : flag == "--cpu" ? " (a CPU index)" : " (a SCHED_FIFO priority; 0: none)", text);
+    return false;
+  }
+  if (duration) options.duration_s = number;
+  else if (flag == "--rt-priority") options.rt_priority = static_cast<int>(number);
+  else options.cpu = static_cast<int>(number);
+  return true;
 }
 
 }  // namespace
@@ -64,15 +90,7 @@ int main(int argc, char** argv) {
     } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
       const char* v = value(a.c_str());
       if (!v) return kUsage;
-      char* end = nullptr;
-      const double number = std::strtod(v, &end);
-      if (end == v || *end != '\0') {
-        std::fprintf(stderr, "trellis: %s takes a number, got '%s'\n", a.c_str(), v);
-        return kUsage;
-      }
-      if (a == "--duration") options.duration_s = number;
-      else if (a == "--rt-priority") options.rt_priority = static_cast<int>(number);
-      else options.cpu = static_cast<int>(number);
+      if (!read_deploy_option(a, v, options)) return kInvalidValue;
     } else if (a == "--lock-memory") {
       options.lock_memory = true;
     } else if (a == "--no-plots") {

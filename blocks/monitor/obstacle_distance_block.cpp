@@ -19,7 +19,9 @@ class ObstacleDistanceBlock final : public Block {
     dis2obs_ = d.output("dis2obs", 1, "Eq. (48): 0 while the CBF is inactive, else q of the nearest obstacle (m^2)");
     clearance_ = d.output("clearance", 1,
                           "distance to the nearest obstacle minus its r_safe (m), < 0 inside; +inf with none present");
+    d.may_be_infinite(clearance_);
     q_ = d.output("q", 1, "q = d^2 - r_safe^2 of the nearest obstacle (m^2), whatever the CBF does; +inf with none");
+    d.may_be_infinite(q_);
     nearest_ = d.output("nearest", 1, "slot of the nearest obstacle (smallest clearance), -1 with none present");
   }
   void output(const Tick&) override {

@@ -40,7 +40,9 @@ class TreeRowsBlock final : public Block {
     sides_.assign(lines_.size(), 0.0);
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)]");
     clearance_ = d.output("clearance", 1,
-                          "smallest distance from the footprint to a tree line (m); < 0: the footprint overlaps it");
+                          "smallest distance from the footprint to a tree line (m); < 0: the footprint overlaps it; "
+                          "+inf without tree lines");
+    d.may_be_infinite(clearance_);
     nearest_ = d.output("nearest_row", 1, "index of the nearest tree line");
     crossings_ = d.output("crossings", 1, "tree-line crossings of the robot's centre so far");
     d.discrete_states(kSides + static_cast<int>(lines_.size()));

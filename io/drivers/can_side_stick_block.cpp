@@ -77,6 +77,7 @@ class CanSideStickBlock final : public Block {
     buttons_ =
         d.output("buttons", 3, "[deadman, estop, stop] for dds.joy_writer.buttons (deadman 1 when not mapped)");
     age_ = d.output("age", 1, "age of the oldest receive frame (s), +inf before all have arrived");
+    d.may_be_infinite(age_);
     rejected_ =
         d.output("rejected", 1, "frames rejected so far (truncated, out of range, remote requests, short reads)");
     errors_ = d.output("error_frames", 1, "error frames received so far");

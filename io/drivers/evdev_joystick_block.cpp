@@ -67,6 +67,7 @@ class EvdevJoystickBlock final : public Block {
     age_ = d.output("age", 1,
                     "time since the last input frame (SYN_REPORT) (s), +inf before the first; an input device is "
                     "silent while nothing moves, so this is information, not a deadline");
+    d.may_be_infinite(age_);
     deadman_ = d.output("deadman", 1, "1 while the deadman button is held (always 1 without a deadman button)");
     estop_ = d.output("estop", 1,
                       "1 while the e-stop is active (latched until released and the deadman pressed again)");

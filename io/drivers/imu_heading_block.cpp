@@ -48,7 +48,9 @@ class ImuHeadingBlock final : public Block {
     new_sample_ = d.output("new_sample", 1, "1 on the hit that read a new accepted sample, else 0");
     stamp_ = d.output("stamp", 1,
                       "time of validity of heading: graph time of the hit that read it (s); NaN before the first");
+    d.may_be_nan(stamp_);
     age_ = d.output("age", 1, "t - stamp (s); +inf before the first");
+    d.may_be_infinite(age_);
     stale_ = d.output("stale", 1, "1 when the held sample is older than `deadline` (or there is none)");
     link_out_ = d.output("link", 1, "1 while the port is open and bytes arrived within link_timeout");
     yaw_enu_ = d.output("yaw_enu", 1, "the device's yaw as reported, counter-clockwise from east (rad; held)");

@@ -57,6 +57,7 @@ class NmeaGnssBlock final : public Block {
                          "[0, 0] before the first");
     stamp_ = d.output("stamp", 1,
                       "time of validity of position: graph time when its GGA was read (s); NaN before the first");
+    d.may_be_nan(stamp_);
     valid_ = d.output("valid", 1,
                       "1 while position is an accepted fix (held between fixes; its age says how old), 0 before "
                       "the first (estimation.pose_assembly.gnss_valid)");
@@ -64,20 +65,25 @@ class NmeaGnssBlock final : public Block {
     quality_ = d.output("quality", 1,
                         "fix quality of the last GGA read (0 none, 1 single, 2 DGPS, 4 RTK fixed, 5 RTK float)");
     age_ = d.output("age", 1, "age of the held fix, t - stamp (s); +inf before the first");
+    d.may_be_infinite(age_);
     stale_ = d.output("stale", 1, "1 when the held fix is older than `deadline` (or there is none)");
     link_out_ = d.output("link", 1, "1 while the port is open and bytes arrived within link_timeout");
     height_ = d.output("height", 1, "antenna height above the datum's tangent plane (m), of the held fix");
     course_ = d.output(
         "course", 1,
         "course over ground in the orchard frame (rad, RMC/VTG, while faster than min_course_speed; held)");
+    d.may_be_nan(course_);
     speed_ = d.output("speed", 1, "speed over ground (m/s, RMC/VTG)");
     heading_ = d.output("heading", 1, "heading of a dual-antenna receiver (HDT) in the orchard frame (rad; held)");
+    d.may_be_nan(heading_);
     heading_valid_ =
         d.output("heading_valid", 1, "1 once an HDT heading is held (as valid, for the pose assembly)");
     new_heading_ = d.output("new_heading", 1, "1 on the hit that read a new HDT heading");
     heading_stamp_ = d.output("heading_stamp", 1, "time of validity of heading (s); NaN before the first");
+    d.may_be_nan(heading_stamp_);
     satellites_ = d.output("satellites", 1, "satellites in use (last GGA)");
     hdop_ = d.output("hdop", 1, "horizontal dilution of precision (last GGA; NaN when absent)");
+    d.may_be_nan(hdop_);
     rejected_ =
         d.output("rejected", 1,
                  "sentences and lines rejected so far (checksum, malformed, out of range, truncated, overlong)");

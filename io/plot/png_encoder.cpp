@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 #include <stdexcept>
 #include <string_view>
 
@@ -147,13 +149,29 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
   return png;
 }
 
+namespace {
+
+// Removes the partial file, so that no broken figure is left behind.
+[[noreturn]] void fail(const std::string& partial, const std::string& file, int error) {
+  std::remove(partial.c_str());
+  throw std::runtime_error("cannot write the PNG figure '" + file + "': " + std::strerror(error != 0 ? error : EIO));
+}
+
+}  // namespace
+
+// Written to PATH.partial and renamed, so that a figure under its own name is always whole.
 void write_png_file(const Image& image, const std::string& path) {
   const std::vector<std::uint8_t> bytes = encode_png(image);
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw std::runtime_error("cannot open '" + path + "' for writing the PNG figure");
-  file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  file.close();
-  if (!file) throw std::runtime_error("cannot write the PNG figure to '" + path + "'");
+  const std::string partial = path + ".partial";
+  std::FILE* file = std::fopen(partial.c_str(), "wb");
+  if (file == nullptr) fail(partial, partial, errno);
+  errno = 0;
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() && std::fflush(file) == 0;
+  const int write_error = errno;
+  const bool closed = std::fclose(file) == 0;  // a delayed error (ENOSPC, EIO) shows only here
+  if (!written) fail(partial, partial, write_error);
+  if (!closed) fail(partial, partial, errno);
+  if (std::rename(partial.c_str(), path.c_str()) != 0) fail(partial, path, errno);
 }
 
 }  // namespace trellis::plot

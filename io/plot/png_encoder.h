@@ -13,7 +13,8 @@ namespace trellis::plot {
 // Throws std::invalid_argument for an empty image or a pixel buffer whose size does not match width * height * 4.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
-// Encodes and writes the file; throws std::runtime_error naming the path when it cannot be written.
+// Encodes and writes the file (through PATH.partial, renamed once whole); throws std::runtime_error naming the
+// file and the OS error when it cannot be written.
 void write_png_file(const Image& image, const std::string& path);
 
 }  // namespace trellis::plot

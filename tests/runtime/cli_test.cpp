@@ -1,12 +1,26 @@
-// The trellis executable: exit codes, messages, and that a bad graph never starts a run.
+// The trellis executable: exit codes, messages, that a bad graph never starts a run, and that a run's outputs
+// never look complete when they are not (full disk, signals, an earlier run in the folder).
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/signal_log.h"
+
+extern char** environ;
 
 namespace {
 
@@ -134,5 +148,134 @@ TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
 }
 
 TEST(Cli, UnknownCommandIsAUsageError) { EXPECT_EQ(trellis("fly").status, 1); }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A full disk, file by file: the output is written through NAME.partial, here a link to /dev/full (every write
+// fails with ENOSPC). The run fails with status 3 and names the file and the error; nothing under the final name
+// looks complete, and metrics.json (when it can be written) says "failed", never "completed".
+TEST(CliOutputs, AWriteThatFailsEndsTheRunWithStatusThree) {
+  for (const std::string file : {"graph.yaml", "signals.csv", "trajectory.png", "metrics.json"}) {
+    const fs::path dir = fresh_dir("trellis_cli_full_" + file);
+    fs::create_symlink("/dev/full", dir / (file + ".partial"));
+    const Result r = trellis("run graphs/examples/unicycle_circle.yaml --set clock.duration=2 -o " + dir.string());
+    EXPECT_EQ(r.status, 3) << file << ": " << r.output;
+    EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(file + ".partial': No space left on device"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / file)) << file;
+    const std::string metrics = read_text(dir / "metrics.json");
+    EXPECT_EQ(metrics.find("completed"), std::string::npos) << file << ": " << metrics;
+    if (file == "signals.csv" || file == "trajectory.png") {
+      EXPECT_NE(metrics.find("\"status\": \"failed\""), std::string::npos) << metrics;
+      EXPECT_NE(metrics.find("No space left on device"), std::string::npos) << metrics;
+    }
+  }
+}
+
+// A complete run renames every file to its own name and leaves no .partial file.
+TEST(CliOutputs, ACompletedRunLeavesNoPartialFile) {
+  const fs::path dir = fresh_dir("trellis_cli_complete");
+  const Result r = trellis("run graphs/examples/unicycle_circle.yaml --set clock.duration=2 -o " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+  EXPECT_NE(read_text(dir / "metrics.json").find("\"status\": \"completed\""), std::string::npos);
+}
+
+// An earlier run's files (its log, metrics, resolved graph and the figures its graph.yaml names) are removed
+// before a new run starts; other files stay.
+TEST(CliOutputs, AnEarlierRunsFilesAreRemoved) {
+  const fs::path dir = fresh_dir("trellis_cli_earlier");
+  ASSERT_EQ(trellis("run graphs/examples/unicycle_circle.yaml --set clock.duration=1 -o " + dir.string()).status, 0);
+  ASSERT_TRUE(fs::exists(dir / "trajectory.png"));
+  std::ofstream(dir / "notes.txt") << "mine\n";
+  // A different graph, without figures: nothing of the first run may stay beside its files.
+  const Result r = trellis("run graphs/examples/shared_control_line.yaml --no-plots --set clock.duration=1 -o " +
+                           dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "trajectory.png"));
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  EXPECT_NE(read_text(dir / "metrics.json").find("\"graph\": \"shared_control_line\""), std::string::npos);
+  EXPECT_NE(read_text(dir / "graph.yaml").find("shared_control_line"), std::string::npos);
+}
+
+// Starts `trellis ARGS...` with its output into `log`; returns its pid.
+pid_t spawn_trellis(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> all = {TRELLIS_CLI};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, TRELLIS_CLI, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+class CliInterrupt : public ::testing::TestWithParam<int> {};
+
+// A long run, stopped by SIGINT or SIGTERM once it has begun writing its log: it stops at the next tick, keeps
+// every row it computed (whole rows, as many as metrics.json counts ticks), says "interrupted" and exits with
+// 128 + the signal's number.
+TEST_P(CliInterrupt, ASignalEndsTheRunCleanly) {
+  const int sig = GetParam();
+  const fs::path dir = fresh_dir("trellis_cli_interrupt_" + std::to_string(sig));
+  const pid_t pid = spawn_trellis({"run", "graphs/examples/unicycle_circle.yaml", "--set", "clock.duration=1e5", "-o",
+                                   dir.string()},
+                                  dir.parent_path() / ("trellis_cli_interrupt_" + std::to_string(sig) + ".log"));
+  ASSERT_GT(pid, 0);
+  const fs::path partial = dir / "signals.csv.partial";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::error_code ec;
+  while (!(fs::exists(partial, ec) && fs::file_size(partial, ec) > 0) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_GT(fs::file_size(partial, ec), 0u) << "the run never began writing its log";
+  ASSERT_EQ(::kill(pid, sig), 0);
+  int raw = 0;
+  ASSERT_EQ(::waitpid(pid, &raw, 0), pid);
+  ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+  EXPECT_EQ(WEXITSTATUS(raw), 128 + sig);
+
+  EXPECT_FALSE(fs::exists(partial));
+  const std::string metrics = read_text(dir / "metrics.json");
+  EXPECT_NE(metrics.find("\"status\": \"interrupted\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find(sig == SIGINT ? "\"interrupted_by\": \"SIGINT\"" : "\"interrupted_by\": \"SIGTERM\""),
+            std::string::npos)
+      << metrics;
+  const trellis::SignalTable log = trellis::read_signal_csv((dir / "signals.csv").string());  // throws on a cut row
+  const std::string ticks = "\"ticks\": " + std::to_string(log.data[0].size()) + ",";
+  EXPECT_NE(metrics.find(ticks), std::string::npos) << ticks << " in " << metrics;
+  EXPECT_LT(log.data[0].back(), 1e5);
+}
+
+INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, CliInterrupt, ::testing::Values(SIGINT, SIGTERM));
+
+// Deployment options out of their range, or not numbers, are refused before anything starts.
+TEST(CliOptions, DeployRejectsValuesOutOfRange) {
+  for (const std::string args : {"--cpu 1e30", "--cpu -1", "--cpu 1.5", "--rt-priority nan", "--rt-priority 100",
+                                 "--rt-priority x", "--duration inf", "--duration -3"}) {
+    const Result r = trellis("deploy graphs/examples/unicycle_circle.yaml " + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    const std::string flag = args.substr(0, args.find(' '));
+    EXPECT_NE(r.output.find("trellis: " + flag + " takes "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("got '" + args.substr(args.find(' ') + 1) + "'"), std::string::npos) << r.output;
+  }
+}
 
 }  // namespace

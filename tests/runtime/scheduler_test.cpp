@@ -216,9 +216,10 @@ log: {signals: [robot.pose, command.y]}
   EXPECT_EQ(a, read_file(base / "c" / "signals.csv"));
 }
 
-// A division by zero reaching the plant: the solver cannot integrate it, and the error names the input (not only
-// CVODE's flag); what was logged up to the failure stays.
-TEST(Run, ANonFiniteInputToTheContinuousPartIsNamed) {
+// A division by zero: the quotient is infinite at t = 1 s, and the run stops there with an error that names the
+// block and output (before the solver would choke on it); the log keeps ticks 0 .. 99 and metrics.json says
+// "failed".
+TEST(Run, ANonFiniteOutputStopsTheRunAndIsNamed) {
   auto g = compile_text(R"(
 clock: {base_period: 0.01, duration: 5}
 blocks:
@@ -240,14 +241,16 @@ log: {signals: [robot.pose]}
   fs::remove_all(dir);
   try {
     run_simulation(*g, dir.string());
-    FAIL() << "the run went through an infinite input";
+    FAIL() << "the run went through an infinite signal";
   } catch (const RunError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("at t = 1.000000 s"), std::string::npos) << what;
-    EXPECT_NE(what.find("input 'robot.u' = [inf, 0.5] is not finite"), std::string::npos) << what;
+    EXPECT_NE(what.find("block 'surge' output 'y' = [inf] is not finite at t = 1 s"), std::string::npos) << what;
   }
   const std::string log = read_file(dir / "signals.csv");
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 101) << "the header and ticks 0 .. 100 (t = 1 s)";
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 100) << "the header and ticks 0 .. 99";
+  const std::string metrics = read_file(dir / "metrics.json");
+  EXPECT_NE(metrics.find("\"status\": \"failed\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("block 'surge' output 'y'"), std::string::npos) << metrics;
 }
 
 TEST(Run, ComputesDeclaredMetrics) {

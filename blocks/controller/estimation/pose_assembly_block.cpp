@@ -28,7 +28,9 @@ class PoseAssemblyBlock final : public Block {
     pose_ = d.output("pose", 3, "[x (m), y (m), psi (rad, wrapped)] of the robot's reference point, from the held samples");
     stale_ = d.output("stale", 1, "1 when the GNSS or the IMU sample is older than its deadline (or missing), else 0");
     gnss_age_ = d.output("gnss_age", 1, "age of the held GNSS sample (s), +inf before the first");
+    d.may_be_infinite(gnss_age_);
     imu_age_ = d.output("imu_age", 1, "age of the held IMU sample (s), +inf before the first");
+    d.may_be_infinite(imu_age_);
     d.sample_time(SampleTime::periodic(Rational::make(1, 10)));
   }
 

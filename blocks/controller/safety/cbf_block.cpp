@@ -37,6 +37,7 @@ class CbfBlock final : public Block {
     clearance_ = d.output("clearance", 1,
                           "dis2obs of the nearest obstacle, Eq. (48): distance to its centre minus r_safe (m), "
                           "negative inside its safe circle; +inf without obstacles");
+    d.may_be_infinite(clearance_);
     nearest_ = d.output("nearest", 1, "index of the obstacle with the smallest clearance (-1: none)");
   }
 

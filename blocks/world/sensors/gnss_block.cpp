@@ -34,7 +34,9 @@ class GnssBlock final : public Block {
     quality_ = d.output("quality", 1, "fix quality of this output (NMEA GGA: 4 RTK fixed, 5 RTK float, 0 no fix)");
     valid_ = d.output("valid", 1, "1 when this output is a new fix (quality 4 or 5), else 0");
     stamp_ = d.output("stamp", 1, "time of validity of the position (s); NaN before the first fix");
+    d.may_be_nan(stamp_);
     age_ = d.output("age", 1, "time since the position's time of validity (s); +inf before the first fix");
+    d.may_be_infinite(age_);
     d.sample_time(SampleTime::periodic(Rational::make(1, 10)));
   }
 

@@ -20,6 +20,7 @@ class ImuHeadingBlock final : public Block {
     heading_ = d.output("heading", 1, "measured heading (rad, wrapped to (-pi, pi]); the last one while invalid");
     valid_ = d.output("valid", 1, "1 when this output is a new measurement, else 0");
     stamp_ = d.output("stamp", 1, "time of validity of the heading (s); NaN before the first measurement");
+    d.may_be_nan(stamp_);
     d.sample_time(SampleTime::periodic(Rational::make(1, 200)));
   }
 

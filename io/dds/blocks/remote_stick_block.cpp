@@ -53,6 +53,7 @@ class RemoteStickBlock final : public Block {
     valid_ = d.output("valid", 1, "1 while the link is up: a valid Joy younger than the deadline is held");
     stale_ = d.output("stale", 1, "1 - valid");
     age_ = d.output("age", 1, "age of the held Joy (s, monotonic clock), +inf before the first");
+    d.may_be_infinite(age_);
     released_ = d.output("released", 1, "1 while the fail-safe substitutes the target for the stick");
     stop_ = d.output("stop", 1, "1 while the fail-safe requests a stop (on_loss/before_first: stop); wire it into "
                                 "dds.cmd_vel_writer's stop input");
