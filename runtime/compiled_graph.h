@@ -4,6 +4,7 @@
 // while it runs.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -108,7 +109,8 @@ struct CompiledGraph {
   double time_of(std::int64_t k) const {
     return static_cast<double>(k * base_period.num) / static_cast<double>(base_period.den);
   }
-  int find_block(const std::string& name) const;
+  int find_block(const std::string& name) const;  // -1 when there is none
+  std::map<std::string, int> block_index;         // block name -> index into blocks
   // What an output reference selects (after slicing and selection by name); throws GraphError when it is not one,
   // at the reference, naming what there is.
   ResolvedSignal resolve_signal(const PortRef& ref) const;

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "runtime/checked_int.h"
 #include "runtime/graph_compiler.h"
 #include "runtime/param_convert.h"
 #include "runtime/text_util.h"
@@ -166,7 +167,7 @@ std::optional<SampleTime> Compiler::parse_sample_time(const ValueSpec& v) {
 void Compiler::instantiate() {
   for (const BlockSpec& b : spec_.blocks) {
     const int index = static_cast<int>(g_->blocks.size());
-    index_[b.name] = index;
+    g_->block_index[b.name] = index;
     g_->blocks.emplace_back();
     failed_.push_back(true);
     CompiledBlock& cb = g_->blocks.back();
@@ -286,10 +287,10 @@ void Compiler::instantiate() {
 }
 
 int Compiler::block_named(const std::string& name, const SourceLoc& loc) {
-  const auto it = index_.find(name);
-  if (it != index_.end()) return it->second;
+  const auto it = g_->block_index.find(name);
+  if (it != g_->block_index.end()) return it->second;
   std::vector<std::string> names;
-  for (const auto& entry : index_) names.push_back(entry.first);
+  for (const auto& entry : g_->block_index) names.push_back(entry.first);
   sink_.error(loc, "the graph has no block '" + name + "'" + did_you_mean(nearest_names(name, names)));
   return -1;
 }
@@ -454,9 +455,8 @@ void Compiler::outputs_used_by_log_and_metrics() {
 }  // namespace compiling
 
 int CompiledGraph::find_block(const std::string& n) const {
-  for (std::size_t i = 0; i < blocks.size(); ++i)
-    if (blocks[i].name == n) return static_cast<int>(i);
-  return -1;
+  const auto it = block_index.find(n);
+  return it == block_index.end() ? -1 : it->second;
 }
 
 ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
@@ -473,11 +473,16 @@ ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
       ref.field = given.field;
     }
     if (given.sliced) {
-      ref.begin = alias->second.begin + given.begin;
-      ref.end = given.end < 0 ? alias->second.end : alias->second.begin + given.end;
+      const auto begin = checked_add(alias->second.begin, given.begin);
+      const auto end = given.end < 0 ? std::optional<int>(alias->second.end) : checked_add(alias->second.begin, given.end);
+      if (!begin || !end) throw GraphError(given.loc, "element selection '" + given.str() + "' starts outside any port");
+      ref.begin = *begin;
+      ref.end = *end;
       ref.sliced = true;
     }
   }
+  if (ref.sliced && !valid_slice(ref.begin, ref.end))
+    throw GraphError(given.loc, "element selection '" + given.str() + "' starts outside any port");
   const int b = find_block(ref.block);
   if (b < 0) {
     std::vector<std::string> names;

@@ -66,12 +66,13 @@ class Compiler {
   std::optional<SampleTime> parse_sample_time(const ValueSpec& v);
   std::optional<Rational> rational_setting(const ValueSpec& v, const char* what, bool positive);
   int block_named(const std::string& name, const SourceLoc& loc);
+  SourceLoc sample_time_loc(int block) const;  // its sample_time: as written, else the block
+  void report_rate_overflow(int block);
 
   const GraphSpec& spec_;
   const Registry& registry_;
   DiagnosticSink sink_;
   std::unique_ptr<CompiledGraph> g_;
-  std::map<std::string, int> index_;
   std::vector<Wire> wires_;
   std::vector<bool> failed_;  // blocks that could not be built: their wires are not checked
   std::optional<Rational> base_period_setting_;

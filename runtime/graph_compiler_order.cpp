@@ -2,9 +2,8 @@
 // algebraic loop, reported with the blocks in the cycle (Tarjan's strongly connected components).
 
 #include <algorithm>
-#include <functional>
+#include <map>
 #include <queue>
-#include <set>
 
 #include "runtime/graph_compiler.h"
 
@@ -24,24 +23,33 @@ void Compiler::order_blocks() {
     list.erase(std::unique(list.begin(), list.end()), list.end());
   }
 
-  // Tarjan's strongly connected components: every component with a cycle is an algebraic loop.
+  // Tarjan's strongly connected components, with an explicit stack of (block, next edge to follow) so that a chain
+  // of any length needs no call stack: every component with a cycle is an algebraic loop.
   std::vector<int> index(n, -1), low(n, 0), stack;
   std::vector<bool> on_stack(n, false);
   int counter = 0;
   std::vector<std::vector<int>> loops;
-  std::function<void(int)> visit = [&](int v) {
-    index[v] = low[v] = counter++;
-    stack.push_back(v);
-    on_stack[v] = true;
-    for (int w : next[v]) {
-      if (index[w] < 0) {
-        visit(w);
-        low[v] = std::min(low[v], low[w]);
-      } else if (on_stack[w]) {
-        low[v] = std::min(low[v], index[w]);
+  std::vector<std::pair<int, std::size_t>> calls;
+  for (int root = 0; root < n; ++root) {
+    if (index[root] >= 0) continue;
+    calls.push_back({root, 0});
+    while (!calls.empty()) {
+      auto& [v, edge] = calls.back();
+      if (edge == 0) {
+        index[v] = low[v] = counter++;
+        stack.push_back(v);
+        on_stack[v] = true;
       }
-    }
-    if (low[v] == index[v]) {
+      if (edge < next[v].size()) {
+        const int w = next[v][edge++];
+        if (index[w] < 0) calls.push_back({w, 0});  // `v` and `edge` are not used after this
+        else if (on_stack[w]) low[v] = std::min(low[v], index[w]);
+        continue;
+      }
+      const int done = v;
+      calls.pop_back();
+      if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[done]);
+      if (low[done] != index[done]) continue;
       std::vector<int> component;
       int w = -1;
       do {
@@ -49,37 +57,41 @@ void Compiler::order_blocks() {
         stack.pop_back();
         on_stack[w] = false;
         component.push_back(w);
-      } while (w != v);
-      const bool self_loop = std::find(next[v].begin(), next[v].end(), v) != next[v].end();
+      } while (w != done);
+      const bool self_loop = std::find(next[done].begin(), next[done].end(), done) != next[done].end();
       if (component.size() > 1 || self_loop) loops.push_back(component);
     }
-  };
-  for (int v = 0; v < n; ++v)
-    if (index[v] < 0) visit(v);
+  }
 
   for (auto& component : loops) {
-    // Walk one cycle inside the component, starting at its first-declared block, for a readable message.
+    // One cycle inside the component, from its first-declared block back to it, for a readable message: a
+    // breadth-first search within the component (iterative, and the shortest such cycle).
     std::sort(component.begin(), component.end());
-    const std::set<int> members(component.begin(), component.end());
-    std::vector<int> path{component.front()};
-    std::set<int> seen{component.front()};
-    std::function<bool(int)> walk = [&](int v) {
+    const int first = component.front();
+    std::map<int, int> came_from;  // block -> the block before it on the search
+    std::queue<int> frontier;
+    frontier.push(first);
+    int last = -1;  // the block whose edge closes the cycle
+    while (!frontier.empty() && last < 0) {
+      const int v = frontier.front();
+      frontier.pop();
       for (int w : next[v]) {
-        if (!members.count(w)) continue;
-        if (w == path.front()) return true;
-        if (seen.count(w)) continue;
-        seen.insert(w);
-        path.push_back(w);
-        if (walk(w)) return true;
-        path.pop_back();
+        if (!std::binary_search(component.begin(), component.end(), w)) continue;
+        if (w == first) {
+          last = v;
+          break;
+        }
+        if (came_from.emplace(w, v).second) frontier.push(w);
       }
-      return false;
-    };
-    walk(component.front());
+    }
+    std::vector<int> path;
+    for (int v = last; v != first; v = came_from.at(v)) path.push_back(v);
+    path.push_back(first);
+    std::reverse(path.begin(), path.end());
     std::string cycle;
     for (int v : path) cycle += g_->blocks[v].name + " -> ";
-    cycle += g_->blocks[path.front()].name;
-    sink_.error(g_->blocks[path.front()].loc,
+    cycle += g_->blocks[first].name;
+    sink_.error(g_->blocks[first].loc,
                 "algebraic loop: " + cycle + " (each block's output depends directly on its input); break it with a "
                 "block without direct feedthrough, such as math.unit_delay or math.integrator");
   }

@@ -1,7 +1,9 @@
-// Compiler stage: port widths and layouts. Inherited widths (and the layouts that go with them) follow the wires
-// until nothing changes; a wire's selection by name is resolved once its source's layout is known. Then every
+// Compiler stage: port widths and layouts. Inherited widths (and the layouts that go with them) follow the wires,
+// each wire and output settled once (a worklist, linear in the graph's size); a wire's selection by name is resolved once its source's layout is known. Then every
 // wire's width is checked against its input, structured inputs against the layout they are wired to, and
 // unconnected inputs are reported (optional ones read zeros).
+
+#include <deque>
 
 #include "runtime/graph_compiler.h"
 
@@ -13,6 +15,10 @@ bool Compiler::resolve_wire(Wire& w) {
   const CompiledBlock& src = g_->blocks[w.from_block];
   const PortRef& from = w.spec->from;
   std::string why;
+  if (!valid_slice(w.begin, w.end)) {
+    sink_.error(from.loc, "element selection '" + from.str() + "' starts outside any port");
+    return false;
+  }
   const auto sel = select_in(src.out_layout[w.from_port], src.out_width[w.from_port], w.begin, w.end, from.record,
                              from.field, why);
   if (!sel) {
@@ -48,38 +54,48 @@ void Compiler::resolve_widths() {
     for (std::size_t i = 0; i < b.in_width.size(); ++i)
       if (b.in_writer[i] < 0 && b.in_width[i] < 0 && b.decl.inputs()[i].optional) b.in_width[i] = 0;
   }
+  // A worklist, so that each wire and each output is settled once: a wire is resolved when its source's width is
+  // known, and an output of its input's width follows once that input's wire is resolved.
+  const std::size_t n = g_->blocks.size();
+  std::vector<std::vector<int>> wires_from(n);  // by source block
+  std::vector<std::vector<int>> wire_into(n);   // by destination block and input: the wire, or -1
+  for (std::size_t b = 0; b < n; ++b) wire_into[b].assign(g_->blocks[b].in_width.size(), -1);
+  for (std::size_t i = 0; i < wires_.size(); ++i) {
+    wires_from[wires_[i].from_block].push_back(static_cast<int>(i));
+    wire_into[wires_[i].to_block][wires_[i].to_port] = static_cast<int>(i);
+  }
   std::vector<bool> slice_reported(wires_.size(), false);
-  auto input_resolved = [&](const CompiledBlock& b, int input) {
-    for (const Wire& w : wires_)
-      if (&g_->blocks[w.to_block] == &b && w.to_port == input) return w.resolved;
-    return false;
+  std::deque<int> ready;  // wires whose source width is known
+  auto pass_widths_on = [&](int block) {
+    CompiledBlock& b = g_->blocks[block];
+    for (std::size_t o = 0; o < b.out_width.size(); ++o) {
+      const int from_input = b.block ? b.decl.outputs()[o].width_of_input : -1;
+      if (b.out_width[o] >= 0 || from_input < 0 || b.in_width[from_input] <= 0) continue;
+      // A wired input passes its layout on only once its wire is resolved.
+      const int wire = wire_into[block][from_input];
+      if (wire >= 0 && !wires_[wire].resolved) continue;
+      b.out_width[o] = b.in_width[from_input];
+      b.out_layout[o] = b.in_layout[from_input];
+      for (int i : wires_from[block])
+        if (wires_[i].from_port == static_cast<int>(o)) ready.push_back(i);
+    }
   };
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t i = 0; i < wires_.size(); ++i) {
-      Wire& w = wires_[i];
-      const int source_width = g_->blocks[w.from_block].out_width[w.from_port];
-      if (source_width < 0 || slice_reported[i] || w.resolved) continue;
-      if (!resolve_wire(w)) {
-        slice_reported[i] = true;
-        failed_[w.to_block] = true;  // its width cannot be known: say nothing more about it
-        continue;
-      }
-      changed = true;
-      int& dst = g_->blocks[w.to_block].in_width[w.to_port];
-      if (dst < 0) dst = w.end - w.begin;
+  for (std::size_t i = 0; i < wires_.size(); ++i)
+    if (g_->blocks[wires_[i].from_block].out_width[wires_[i].from_port] >= 0) ready.push_back(static_cast<int>(i));
+  for (std::size_t b = 0; b < n; ++b) pass_widths_on(static_cast<int>(b));
+  while (!ready.empty()) {
+    const int i = ready.front();
+    ready.pop_front();
+    Wire& w = wires_[i];
+    if (slice_reported[i] || w.resolved) continue;
+    if (!resolve_wire(w)) {
+      slice_reported[i] = true;
+      failed_[w.to_block] = true;  // its width cannot be known: say nothing more about it
+      continue;
     }
-    for (CompiledBlock& b : g_->blocks) {
-      for (std::size_t o = 0; o < b.out_width.size(); ++o) {
-        const int from_input = b.block ? b.decl.outputs()[o].width_of_input : -1;
-        if (b.out_width[o] >= 0 || from_input < 0 || b.in_width[from_input] <= 0) continue;
-        // A wired input passes its layout on only once its wire is resolved.
-        if (b.in_writer[from_input] >= 0 && !input_resolved(b, from_input)) continue;
-        b.out_width[o] = b.in_width[from_input];
-        b.out_layout[o] = b.in_layout[from_input];
-        changed = true;
-      }
-    }
+    int& dst = g_->blocks[w.to_block].in_width[w.to_port];
+    if (dst < 0) dst = w.end - w.begin;
+    pass_widths_on(w.to_block);
   }
   for (std::size_t i = 0; i < wires_.size(); ++i) {
     Wire& w = wires_[i];

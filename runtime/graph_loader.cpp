@@ -9,8 +9,10 @@
 #include <set>
 #include <sstream>
 
+#include "runtime/checked_int.h"
 #include "runtime/graph_loader.h"
 #include "runtime/input_file.h"
+#include "runtime/text_util.h"
 #include "runtime/yaml_document.h"
 
 namespace trellis {
@@ -116,12 +118,16 @@ void Loader::parse_blocks(const YAML::Node& blocks, const std::string& file, con
     return;
   }
   std::set<std::string> seen;
+  // The blocks a base graph (or an earlier include) left, looked up once per block of this map.
+  std::set<std::string> earlier;
+  if (prefix.empty())
+    for (const BlockSpec& b : g_.blocks) earlier.insert(b.name);
   for (auto it = blocks.begin(); it != blocks.end(); ++it) {
     const std::string name = it->first.Scalar();
     const SourceLoc key_loc = loc_of(it->first, file);
     const YAML::Node spec = it->second;
     if (!valid_name(name)) {
-      sink_.error(key_loc, "invalid block name '" + name + "' (letters, digits and '_', not starting with a digit; '/' only between subsystem levels)");
+      sink_.error(key_loc, "invalid block name '" + excerpt(name) + "' (letters, digits and '_', not starting with a digit; '/' only between subsystem levels)");
       continue;
     }
     if (kReservedNames.count(name)) {
@@ -138,7 +144,7 @@ void Loader::parse_blocks(const YAML::Node& blocks, const std::string& file, con
       continue;
     }
     // A block named like one of the base graph's replaces it (and its wires stay); see load_base().
-    if (prefix.empty() && (g_.find_block(name) != nullptr || instances_.count(name)))
+    if (prefix.empty() && (earlier.count(name) || instances_.count(name)))
       erase_blocks(name, /*keep_wires_to_name=*/true);
     if (spec["include"]) {
       parse_include(name, spec, file, base_dir, prefix);
@@ -183,6 +189,12 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
     return;
   }
   const SourceLoc include_loc = loc_of(spec["include"], file);
+  // `prefix` holds one "name/" per enclosing subsystem.
+  if (std::count(prefix.begin(), prefix.end(), '/') >= kMaxSubsystemDepth) {
+    sink_.error(include_loc, "subsystem '" + prefix + name + "' is nested more than " +
+                                 std::to_string(kMaxSubsystemDepth) + " levels deep; flatten the includes");
+    return;
+  }
   const fs::path path = fs::path(base_dir) / rel;
   const std::string key = file_key(path.string());
   if (std::find(include_stack_.begin(), include_stack_.end(), key) != include_stack_.end()) {
@@ -242,7 +254,7 @@ void Loader::parse_wires(const YAML::Node& wires, const std::string& file, const
       const SourceLoc loc = loc_of(w, file);
       const auto arrow = text.find("->");
       if (arrow == std::string::npos) {
-        sink_.error(loc, "a wire is written 'source.port -> destination.port[, more.ports]', found '" + text + "'");
+        sink_.error(loc, "a wire is written 'source.port -> destination.port[, more.ports]', found '" + excerpt(text, 120) + "'");
         continue;
       }
       auto trim = [](std::string s) {
@@ -300,7 +312,8 @@ void Loader::parse_wires(const YAML::Node& wires, const std::string& file, const
 }
 
 void Loader::parse_log(const YAML::Node& log, const std::string& file, const std::string& prefix) {
-  YAML::Node signals = log;
+  // A fresh handle for the list: assigning to a handle of `log` would overwrite the document's node.
+  const YAML::Node signals = log.IsMap() ? log["signals"] : log;
   if (log.IsMap()) {
     check_keys(log, file, {"signals", "period"}, "'log'");
     if (log["period"]) {
@@ -310,7 +323,6 @@ void Loader::parse_log(const YAML::Node& log, const std::string& file, const std
         g_.log_period = ValueSpec{log["period"], loc_of(log["period"], file)};
       }
     }
-    signals = log["signals"];
     if (!signals) return;
   }
   if (!signals.IsSequence()) {
@@ -355,9 +367,14 @@ void Loader::parse_exports(const YAML::Node& root, const std::string& file, cons
 bool Loader::resolve_output(PortRef& ref, int depth) {
   const auto inst = instances_.find(ref.block);
   if (inst == instances_.end()) return true;
+  if (depth >= kMaxSubsystemDepth) {  // parse_include() refuses deeper nesting; this is a guard, not a limit
+    sink_.error(ref.loc, "'" + ref.str() + "' passes through more than " + std::to_string(kMaxSubsystemDepth) +
+                             " subsystem exports");
+    return false;
+  }
   const auto exp = inst->second.outputs.find(ref.port);
   if (exp == inst->second.outputs.end()) {
-    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no output '" + ref.port + "'" +
+    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no output '" + excerpt(ref.port) + "'" +
                              exports_hint(ref.port, inst->second.outputs));
     return false;
   }
@@ -372,13 +389,23 @@ bool Loader::resolve_output(PortRef& ref, int depth) {
     inner.field = ref.field;
   }
   if (ref.sliced) {
-    inner.begin = exp->second.begin + ref.begin;
-    inner.end = ref.end < 0 ? exp->second.end : exp->second.begin + ref.end;
+    const PortRef& exported = exp->second;
+    const auto begin = checked_add(exported.begin, ref.begin);
+    const auto end = ref.end < 0 ? std::optional<int>(exported.end) : checked_add(exported.begin, ref.end);
+    const bool beyond_export =
+        exported.sliced && exported.end >= 0 && begin && end && (*begin >= exported.end || *end > exported.end);
+    if (!begin || !end || *begin > kMaxElementIndex || beyond_export) {
+      sink_.error(ref.loc, "element selection '" + ref.str() + "' is outside '" + ref.block + "." + ref.port +
+                               "', which exports '" + exported.str() + "'");
+      return false;
+    }
+    inner.begin = *begin;
+    inner.end = *end;
     inner.sliced = true;
   }
   inner.loc = ref.loc;
   ref = inner;
-  return depth < 64 ? resolve_output(ref, depth + 1) : false;
+  return resolve_output(ref, depth + 1);
 }
 
 void Loader::resolve_input(const PortRef& ref, std::vector<PortRef>& out, int depth) {
@@ -387,15 +414,20 @@ void Loader::resolve_input(const PortRef& ref, std::vector<PortRef>& out, int de
     out.push_back(ref);
     return;
   }
+  if (depth >= kMaxSubsystemDepth) {  // parse_include() refuses deeper nesting; this is a guard, not a limit
+    sink_.error(ref.loc, "'" + ref.str() + "' passes through more than " + std::to_string(kMaxSubsystemDepth) +
+                             " subsystem exports");
+    return;
+  }
   const auto exp = inst->second.inputs.find(ref.port);
   if (exp == inst->second.inputs.end()) {
-    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no input '" + ref.port + "'" +
+    sink_.error(ref.loc, "subsystem '" + ref.block + "' exports no input '" + excerpt(ref.port) + "'" +
                              exports_hint(ref.port, inst->second.inputs));
     return;
   }
   for (PortRef inner : exp->second) {
     inner.loc = ref.loc;
-    if (depth < 64) resolve_input(inner, out, depth + 1);
+    resolve_input(inner, out, depth + 1);
   }
 }
 

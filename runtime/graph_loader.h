@@ -18,6 +18,9 @@ namespace trellis::loading {
 // Replaces a value without writing through to the YAML it was copied from (see graph_loader_params.cpp).
 void replace_value(std::optional<ValueSpec>& into, const ValueSpec& value);
 
+// How deeply subsystems may nest (an include inside an include ...): deeper is an error at the include.
+inline constexpr int kMaxSubsystemDepth = 64;
+
 // A subsystem instance's exported ports.
 struct Exports {
   std::map<std::string, std::vector<PortRef>> inputs;

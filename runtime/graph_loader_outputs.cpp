@@ -2,12 +2,40 @@
 // base's.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "runtime/graph_loader.h"
+#include "runtime/input_file.h"
+#include "runtime/text_util.h"
 
 namespace trellis::loading {
 namespace fs = std::filesystem;
+
+namespace {
+
+// A panel's height is a multiple of the default panel height (300 px); the plot renderer draws panels of 60 px to
+// 16384 px and figures up to 16384 px tall (io/plot/figure_checks.h), so these are checked here, before any run.
+constexpr double kMinPanelHeight = 0.2;
+constexpr double kMaxPanelHeight = 20;
+constexpr double kMaxFigureHeight = 50;  // the sum of a figure's panel heights
+
+// Files the run writes itself; a plot must not replace them.
+const std::set<std::string> kRunFiles = {"signals.csv", "metrics.json", "graph.yaml"};
+
+// Why a plot's file name is not a PNG inside the run folder, or "" when it is.
+std::string plot_file_problem(const std::string& name) {
+  if (name.empty()) return "names no file";
+  const fs::path path(name);
+  if (path.is_absolute()) return "is an absolute path; plots are written inside the run folder";
+  if (path.has_parent_path()) return "is not a plain file name; plots are written inside the run folder, without folders";
+  if (name == "." || name == "..") return "is not a file name";
+  if (kRunFiles.count(name)) return "is a file the run writes itself (signals.csv, metrics.json, graph.yaml)";
+  if (path.extension() != ".png") return "must end in .png";
+  return "";
+}
+
+}  // namespace
 
 void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
   if (!metrics.IsMap()) {
@@ -28,11 +56,21 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
     if (!ref) continue;
     spec.signal = *ref;
     spec.reduce = text_of(m["reduce"], file, "a reduction");
-    try {
-      if (m["from"]) spec.from_time = m["from"].as<double>();
-      if (m["until"]) spec.until_time = m["until"].as<double>();
-    } catch (const YAML::Exception&) {
-      sink_.error(loc_of(m, file), "metric '" + spec.name + "': 'from' and 'until' are times in seconds");
+    auto time_of = [&](const char* key) -> std::optional<double> {
+      const YAML::Node t = m[key];
+      double value = NAN;
+      try {
+        value = t.as<double>();
+      } catch (const YAML::Exception&) {
+      }
+      if (std::isfinite(value)) return value;
+      sink_.error(loc_of(t, file), "metric '" + spec.name + "': '" + key + "' is a finite time in seconds");
+      return std::nullopt;
+    };
+    if (m["from"] && !(spec.from_time = time_of("from"))) continue;
+    if (m["until"] && !(spec.until_time = time_of("until"))) continue;
+    if (spec.from_time && spec.until_time && *spec.from_time > *spec.until_time) {
+      sink_.error(loc_of(m["until"], file), "metric '" + spec.name + "': 'until' is before 'from'");
       continue;
     }
     // A variant (base:) redefines a metric by giving it the same name.
@@ -55,7 +93,12 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
     PlotSpec plot;
     plot.loc = loc_of(p, file);
     plot.file = text_of(p["file"], file, "a PNG file name");
+    if (p["file"].IsScalar()) {
+      if (const std::string problem = plot_file_problem(plot.file); !problem.empty())
+        sink_.error(loc_of(p["file"], file), "plot file '" + excerpt(plot.file) + "' " + problem);
+    }
     if (p["title"]) plot.title = text_of(p["title"], file, "a title");
+    double figure_height = 0;
     for (const YAML::Node& q : p["panels"]) {
       if (!q.IsMap()) {
         sink_.error(loc_of(q, file), "a panel is a map {title, series, ...}");
@@ -70,18 +113,37 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
       if (q["ylabel"]) panel.ylabel = text_of(q["ylabel"], file, "a label");
       try {
         if (q["xy"]) panel.xy = q["xy"].as<bool>();
-        if (q["height"]) panel.height_scale = q["height"].as<double>();
       } catch (const YAML::Exception&) {
-        sink_.error(loc_of(q, file), "panel 'xy' is true/false and 'height' a number (a multiple of the default)");
+        sink_.error(loc_of(q["xy"], file), "panel 'xy' is true or false");
       }
-      if (q["background"]) {
-        panel.background =
-            (fs::path(base_dir) / text_of(q["background"], file, "a scene file path")).lexically_normal().string();
+      if (const YAML::Node h = q["height"]) {
+        double height = NAN;
+        try {
+          height = h.as<double>();
+        } catch (const YAML::Exception&) {
+        }
+        if (height >= kMinPanelHeight && height <= kMaxPanelHeight) {
+          panel.height_scale = height;
+        } else {
+          sink_.error(loc_of(h, file), "panel 'height' is a multiple of the default panel height, in [0.2, 20]");
+        }
+      }
+      figure_height += panel.height_scale;
+      if (const YAML::Node bg = q["background"]) {
+        const std::string rel = text_of(bg, file, "a scene file path");
+        panel.background = (fs::path(base_dir) / rel).lexically_normal().string();
+        std::string why;
+        if (bg.IsScalar() && !read_input_file(panel.background, why))
+          sink_.error(loc_of(bg, file), "cannot read the panel's background scene file: " + why);
       }
       if (q["obstacles"]) panel.obstacles = ref_of(q["obstacles"], file, "");
       if ((q["background"] || q["obstacles"]) && !panel.xy)
         sink_.error(panel.loc, "a panel's 'background' and 'obstacles' are drawn in XY panels; add 'xy: true'");
-      if (const YAML::Node series = q["series"]) {
+      for (const char* list : {"series", "bands"}) {
+        if (q[list] && !q[list].IsSequence())
+          sink_.error(loc_of(q[list], file), std::string("a panel's '") + list + "' is a list, found " + yaml_type_name(q[list]));
+      }
+      if (const YAML::Node series = q["series"]; series && series.IsSequence()) {
         for (const YAML::Node& s : series) {
           SeriesSpec spec;
           if (s.IsScalar()) {
@@ -108,7 +170,7 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
           panel.series.push_back(std::move(spec));
         }
       }
-      if (const YAML::Node bands = q["bands"]) {
+      if (const YAML::Node bands = q["bands"]; bands && bands.IsSequence()) {
         for (const YAML::Node& b : bands) {
           if (!b.IsMap() || !b["signal"]) {
             sink_.error(loc_of(b, file), "a band is a map {signal, label}: shaded where the signal is non-zero");
@@ -121,6 +183,9 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
       }
       plot.panels.push_back(std::move(panel));
     }
+    if (figure_height > kMaxFigureHeight)
+      sink_.error(plot.loc, "the panels of plot '" + excerpt(plot.file) +
+                                "' are more than 50 default panel heights tall together, more than one image holds");
     // A variant (base:) redefines a figure by giving it the same file name.
     std::erase_if(g_.plots, [&](const PlotSpec& x) { return x.file == plot.file; });
     g_.plots.push_back(std::move(plot));

@@ -27,6 +27,14 @@ struct ValueSpec {
 // "block.port.psi" (a header field). Block names may hold '/' for subsystem paths ("controller/lyap.u"). Names
 // are resolved by the compiler, which knows the layouts; a subsystem's exported output may be sliced by
 // elements and then selected by name.
+// The largest element index a port reference may write; index + 1 and the sum of two of them stay within int.
+inline constexpr int kMaxElementIndex = 1'000'000'000;
+
+// An element slice [begin, end) as a wire carries it (end -1: to the end of the port) that can lie in a port.
+inline bool valid_slice(int begin, int end) {
+  return begin >= 0 && begin <= kMaxElementIndex && (end == -1 || (end > begin && end <= kMaxElementIndex + 1));
+}
+
 struct PortRef {
   std::string block;
   std::string port;

@@ -3,8 +3,11 @@
 // "block.port.field".
 
 #include <cctype>
+#include <charconv>
+#include <string_view>
 
 #include "runtime/graph_spec.h"
+#include "runtime/text_util.h"
 
 namespace trellis {
 namespace {
@@ -16,26 +19,32 @@ bool is_name(const std::string& s) {
   return true;
 }
 
-// "[i]" or "[begin:end]" into ref; false when `sel` is not a number or a range of numbers.
+// A non-negative element index small enough that index + 1 cannot overflow; nothing for anything else.
+std::optional<int> parse_index(std::string_view text) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > kMaxElementIndex)
+    return std::nullopt;
+  return value;
+}
+
+// "[i]" or "[begin:end]" into ref; false when `sel` is not an index or a range of indices.
 bool parse_elements(const std::string& sel, PortRef& ref) {
   const auto colon = sel.find(':');
-  try {
-    std::size_t used = 0;
-    if (colon == std::string::npos) {
-      ref.begin = std::stoi(sel, &used);
-      if (used != sel.size()) return false;
-      ref.end = ref.begin + 1;
-    } else {
-      const std::string a = sel.substr(0, colon);
-      const std::string b = sel.substr(colon + 1);
-      ref.begin = a.empty() ? 0 : std::stoi(a, &used);
-      if (!a.empty() && used != a.size()) return false;
-      ref.end = b.empty() ? -1 : std::stoi(b, &used);
-      if (!b.empty() && used != b.size()) return false;
-    }
-  } catch (const std::exception&) {
-    return false;
+  if (colon == std::string::npos) {
+    const auto i = parse_index(sel);
+    if (!i) return false;
+    ref.begin = *i;
+    ref.end = *i + 1;
+    return true;
   }
+  const std::string_view a = std::string_view(sel).substr(0, colon);
+  const std::string_view b = std::string_view(sel).substr(colon + 1);
+  const auto begin = a.empty() ? std::optional<int>(0) : parse_index(a);
+  const auto end = b.empty() ? std::optional<int>(-1) : parse_index(b);
+  if (!begin || !end) return false;
+  ref.begin = *begin;
+  ref.end = *end;
   return true;
 }
 
@@ -53,15 +62,16 @@ std::string PortRef::str() const {
 }
 
 std::optional<PortRef> parse_port_ref(const std::string& text, const SourceLoc& loc, std::string& why) {
+  const std::string shown = excerpt(text, 120);  // what a message quotes
   PortRef ref;
   ref.loc = loc;
   const std::string expected = "expected 'block.port', 'block.port[i]', 'block.port[begin:end]', "
                                "'block.port[record]', 'block.port[record].field' or 'block.port.field', found '" +
-                               text + "'";
+                               shown + "'";
   // The block is everything before the first '.' (block names hold '/', never '.').
   const auto dot = text.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
-    why = "expected 'block.port', found '" + text + "'";
+    why = "expected 'block.port', found '" + shown + "'";
     return std::nullopt;
   }
   ref.block = text.substr(0, dot);
@@ -72,13 +82,13 @@ std::optional<PortRef> parse_port_ref(const std::string& text, const SourceLoc& 
     ref.field = rest.substr(field_dot + 1);
     rest = rest.substr(0, field_dot);
     if (!is_name(ref.field)) {
-      why = "bad field name '" + ref.field + "' in '" + text + "'; " + expected;
+      why = "bad field name '" + excerpt(ref.field) + "' in '" + shown + "'; " + expected;
       return std::nullopt;
     }
   }
   if (bracket != std::string::npos) {
     if (rest.back() != ']') {
-      why = "bad element selection in '" + text + "': write [i] or [begin:end]";
+      why = "bad element selection in '" + shown + "': write [i] or [begin:end]";
       return std::nullopt;
     }
     const std::string sel = rest.substr(bracket + 1, rest.size() - bracket - 2);
@@ -86,14 +96,14 @@ std::optional<PortRef> parse_port_ref(const std::string& text, const SourceLoc& 
     if (is_name(sel)) {
       ref.record = sel;
     } else if (!parse_elements(sel, ref)) {
-      why = "bad element selection in '" + text + "': write [i] or [begin:end] with non-negative integers, or "
-            "[name] for a record";
+      why = "bad element selection in '" + shown + "': write [i] or [begin:end] with integers from 0 to " +
+            std::to_string(kMaxElementIndex) + ", or [name] for a record";
       return std::nullopt;
     } else if (ref.begin < 0 || (ref.end >= 0 && ref.end <= ref.begin)) {
-      why = "empty or negative element selection in '" + text + "'";
+      why = "empty or negative element selection in '" + shown + "'";
       return std::nullopt;
     } else if (!ref.field.empty()) {
-      why = "'" + text + "' selects a field of elements chosen by index; name the record, '[record]." + ref.field + "'";
+      why = "'" + shown + "' selects a field of elements chosen by index; name the record, '[record]." + ref.field + "'";
       return std::nullopt;
     } else {
       ref.sliced = true;

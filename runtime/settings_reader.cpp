@@ -1,6 +1,7 @@
 #include "runtime/settings_reader.h"
 
 #include "runtime/param_convert.h"
+#include "runtime/text_util.h"
 #include "runtime/yaml_util.h"
 
 namespace trellis {
@@ -30,7 +31,7 @@ void check_keys(const YAML::Node& map, const std::string& file, const std::set<s
     if (allowed.count(key)) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    sink.error(loc_of(it->first, file), "unknown key '" + key + "' in " + where + " (expected one of: " + list + ")");
+    sink.error(loc_of(it->first, file), "unknown key '" + excerpt(key) + "' in " + where + " (expected one of: " + list + ")");
   }
 }
 

@@ -36,4 +36,12 @@ std::vector<std::string> closest_matches(std::string_view name, const std::vecto
   return names;
 }
 
+std::string excerpt(std::string_view text, std::size_t at_most) {
+  std::string s;
+  for (const char c : text.substr(0, std::min(text.size(), at_most)))
+    s += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  if (text.size() > at_most) s += "...";
+  return s;
+}
+
 }  // namespace trellis

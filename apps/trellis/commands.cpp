@@ -32,6 +32,11 @@ std::unique_ptr<CompiledGraph> load(const Options& o, int& status) {
                  e.diagnostics().size() == 1 ? "" : "s");
     status = kInvalidGraph;
     return nullptr;
+  } catch (const std::exception& e) {
+    // Every fault of a graph should be a GraphError at its place; this is the last resort, never an abort.
+    std::fprintf(stderr, "%s: error: %s\ntrellis: 1 error; nothing was run\n", o.positional[0].c_str(), e.what());
+    status = kInvalidGraph;
+    return nullptr;
   }
 }
 

@@ -34,6 +34,21 @@ void usage(std::FILE* to) {
       to);
 }
 
+// Runs the command named on the command line.
+int dispatch(const std::string& command, const trellis::cli::Options& options) {
+  using namespace trellis::cli;
+  if (command == "run") return run_command(options);
+  if (command == "check") return check_command(options);
+  if (command == "params") return params_command(options);
+  if (command == "blocks") return blocks_command(options);
+  if (command == "draw") return draw_command(options);
+  if (command == "launch") return launch_command(options);
+  if (command == "deploy") return deploy_command(options);
+  std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
+  usage(stderr);
+  return kUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,14 +102,12 @@ int main(int argc, char** argv) {
       options.positional.push_back(a);
     }
   }
-  if (command == "run") return run_command(options);
-  if (command == "check") return check_command(options);
-  if (command == "params") return params_command(options);
-  if (command == "blocks") return blocks_command(options);
-  if (command == "draw") return draw_command(options);
-  if (command == "launch") return launch_command(options);
-  if (command == "deploy") return deploy_command(options);
-  std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
-  usage(stderr);
-  return kUsage;
+  // The commands report a graph's faults (status 2) and a run's (status 3) themselves; an exception that still
+  // escapes is reported as a failed run rather than ending in std::terminate's abort.
+  try {
+    return dispatch(command, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "trellis: %s failed: %s\n", command.c_str(), e.what());
+    return kRunFailed;
+  }
 }

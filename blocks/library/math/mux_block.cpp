@@ -1,15 +1,22 @@
 // math.mux and math.demux: concatenate inputs into one vector, and split one vector into parts.
 
+#include "runtime/checked_int.h"
 #include "runtime/registry.h"
 
 namespace trellis {
 namespace {
 
-std::vector<int> widths_of(const Params& p) {
+// The widths (each in [1, 1e6] by the parameter's range), checked to be whole and to sum to a width that an int
+// holds; their sum in `total`.
+std::vector<int> widths_of(const Params& p, int& total) {
   std::vector<int> widths;
+  total = 0;
   for (double w : p.vector("widths")) {
     if (w != static_cast<int>(w)) throw ParamError("widths", "must be whole numbers");
     widths.push_back(static_cast<int>(w));
+    const auto sum = checked_add(total, widths.back());
+    if (!sum) throw ParamError("widths", "sum to more elements than a port can hold");
+    total = *sum;
   }
   return widths;
 }
@@ -18,10 +25,8 @@ class MuxBlock final : public Block {
  public:
   MuxBlock(const Params& p, Declarations& d) {
     int total = 0;
-    for (int w : widths_of(p)) {
+    for (int w : widths_of(p, total))
       inputs_.push_back(d.input("u" + std::to_string(inputs_.size() + 1), w, "part " + std::to_string(inputs_.size() + 1)));
-      total += w;
-    }
     y_ = d.output("y", total, "the inputs, one after the other");
   }
   void output(const Tick&) override {
@@ -42,10 +47,8 @@ class DemuxBlock final : public Block {
  public:
   DemuxBlock(const Params& p, Declarations& d) {
     int total = 0;
-    for (int w : widths_of(p)) {
+    for (int w : widths_of(p, total))
       outputs_.push_back(d.output("y" + std::to_string(outputs_.size() + 1), w, "part " + std::to_string(outputs_.size() + 1)));
-      total += w;
-    }
     u_ = d.input("u", total, "the vector to split");
   }
   void output(const Tick&) override {
