@@ -6,10 +6,15 @@
 add_library(trellis_params STATIC ${CMAKE_CURRENT_SOURCE_DIR}/param.cpp)
 target_link_libraries(trellis_params PUBLIC Eigen3::Eigen PRIVATE trellis_warnings)
 
+# trellis_input reads the files a user names (input_file.h: regular files under a size limit); the laws (scenes,
+# waypoint tables) and the drivers (CAN maps) link it without the runtime.
+add_library(trellis_input STATIC ${CMAKE_CURRENT_SOURCE_DIR}/input_file.cpp)
+target_link_libraries(trellis_input PRIVATE trellis_warnings)
+
 file(GLOB _runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM _runtime_sources ${CMAKE_CURRENT_SOURCE_DIR}/param.cpp)
+list(REMOVE_ITEM _runtime_sources ${CMAKE_CURRENT_SOURCE_DIR}/param.cpp ${CMAKE_CURRENT_SOURCE_DIR}/input_file.cpp)
 add_library(trellis_runtime STATIC ${_runtime_sources})
 target_link_libraries(trellis_runtime
-  PUBLIC trellis_params Eigen3::Eigen yaml-cpp
+  PUBLIC trellis_params trellis_input Eigen3::Eigen yaml-cpp
   PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint trellis_warnings)

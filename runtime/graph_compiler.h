@@ -67,7 +67,7 @@ class Compiler {
   std::optional<Rational> rational_setting(const ValueSpec& v, const char* what, bool positive);
   int block_named(const std::string& name, const SourceLoc& loc);
   SourceLoc sample_time_loc(int block) const;  // its sample_time: as written, else the block
-  void report_rate_overflow(int block);
+  void report_rate_overflow(int block, const std::optional<Rational>& common);  // `common`: the rate so far
 
   const GraphSpec& spec_;
   const Registry& registry_;

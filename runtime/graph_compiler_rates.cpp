@@ -40,11 +40,12 @@ SourceLoc Compiler::sample_time_loc(int b) const {
   return spec.sample_time ? spec.sample_time->loc : spec.loc;
 }
 
-void Compiler::report_rate_overflow(int b) {
+void Compiler::report_rate_overflow(int b, const std::optional<Rational>& common) {
   const CompiledBlock& cb = g_->blocks[b];
   sink_.error(sample_time_loc(b), "sample time " + cb.sample_time.str() + " of block '" + cb.name +
-                                      "' has no common base period with the graph's other rates that exact 64-bit "
-                                      "arithmetic can hold; use periods with smaller denominators");
+                                      "' has no common base period with " +
+                                      (common ? "the rates before it (" + common->to_string() + " s)" : std::string("itself")) +
+                                      " that exact 64-bit arithmetic can hold; use periods with smaller denominators");
 }
 
 void Compiler::resolve_sample_times() {
@@ -64,7 +65,7 @@ void Compiler::resolve_sample_times() {
       if (cb.sample_time.kind != Kind::Periodic) continue;
       const auto r = common_rate(base, cb.sample_time);
       if (!r) {
-        report_rate_overflow(b);
+        report_rate_overflow(b, base);
         return;
       }
       base = r;
@@ -102,7 +103,7 @@ void Compiler::resolve_sample_times() {
       else if (st.kind == Kind::Periodic) {
         const auto r = common_rate(common, st);
         if (!r) {
-          report_rate_overflow(w);
+          report_rate_overflow(w, common);
           overflowed = true;
           return false;
         }
@@ -149,7 +150,7 @@ void Compiler::resolve_sample_times() {
     } else if (cb.sample_time.kind == Kind::Periodic) {
       const auto r = common_rate(common, cb.sample_time);
       if (!r) {
-        report_rate_overflow(b);
+        report_rate_overflow(b, common);
         return;
       }
       common = r;

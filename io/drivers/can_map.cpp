@@ -6,10 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
-#include <sstream>
+
+#include "runtime/input_file.h"
 
 namespace trellis::drivers::can {
 namespace {
@@ -382,13 +383,12 @@ MessageMap parse_message_map(const YAML::Node& root, const std::string& file) {
 }
 
 MessageMap load_message_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw MapError(path + ": cannot read the message map");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string why;
+  const std::optional<std::string> text = read_input_file(path, why);
+  if (!text) throw MapError("cannot read the message map: " + why);
   YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
     throw MapError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                    ": YAML syntax: " + e.msg);

@@ -55,7 +55,16 @@ TEST(WaypointCsvLaw, ReadsFileAndReportsMissingFile) {
     read_waypoints_csv(path.string());
     FAIL();
   } catch (const WaypointFileError& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() + ": cannot open waypoint file");
+    EXPECT_EQ(std::string(e.what()).rfind("cannot read the waypoint file: cannot open '" + path.string() + "'", 0), 0u)
+        << e.what();
+  }
+  // Read through runtime/input_file.h: a device is refused by its type, never read without end.
+  try {
+    read_waypoints_csv("/dev/zero");
+    FAIL();
+  } catch (const WaypointFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("'/dev/zero' is a character device, not a regular file"), std::string::npos)
+        << e.what();
   }
 }
 

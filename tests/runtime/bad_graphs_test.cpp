@@ -93,7 +93,21 @@ INSTANTIATE_TEST_SUITE_P(
         // Names that do not exist: the nearest one that does.
         BadGraph{"block_named_inside_subsystem.yaml", "8:5", "the graph has no block 'twice' (did you mean 'scaled/twice'?)"},
         BadGraph{"misspelt_port.yaml", "8:5", "has no output 'yy'; its outputs: y (did you mean 'y'?)"},
-        BadGraph{"misspelt_parameter.yaml", "5:21", "has no parameter 'valeu' (its parameters: value) (did you mean 'value'?)"}));
+        BadGraph{"misspelt_parameter.yaml", "5:21", "has no parameter 'valeu' (its parameters: value) (did you mean 'value'?)"},
+        // Hostile numbers: checked arithmetic for every index, slice and rational, never a wrap or an abort.
+        BadGraph{"index_too_large.yaml", "6:5", "bad element selection in 'c.y[2147483647]': write [i] or [begin:end] with integers from 0 to 1000000000"},
+        BadGraph{"export_slice_too_large.yaml", "6:5", "bad element selection in 's.y[2137483649:]'"},
+        BadGraph{"export_slice_too_large.yaml", "5:6", "bad element selection in 'c.y[2147483647:]'"},
+        BadGraph{"composed_slice_too_large.yaml", "6:5", "element selection 's.y[1000000000:]' is outside 's.y', which exports 's/c.y[1000000000:]'"},
+        BadGraph{"slice_beyond_export.yaml", "6:5", "element selection 's.y[1:3]' is outside 's.y', which exports 's/c.y[0:2]'"},
+        BadGraph{"mux_widths_overflow.yaml", "5:22", "parameter 'widths': sum to more elements than a port can hold"},
+        BadGraph{"sample_time_too_large.yaml", "4:46", "sample time 0.01 s of block 'fast' has no common base period with the rates before it (9223372036854775807 s)"},
+        BadGraph{"rates_without_common_base.yaml", "6:44", "of block 'c' has no common base period with the rates before it (1/100000980001501 s)"},
+        BadGraph{"duration_too_long.yaml", "1:38", "clock.duration 1000000000000000000 s is more than 2^63 base periods of 1/100 s"},
+        // Sections of the wrong shape, and files that are not regular files, are errors where they are written.
+        BadGraph{"series_not_a_list.yaml", "8:17", "a panel's 'series' is a list, found a map"},
+        BadGraph{"bands_not_a_list.yaml", "9:16", "a panel's 'bands' is a list, found a map"},
+        BadGraph{"background_not_regular.yaml", "8:21", "cannot read the panel's background scene file: '/dev/zero' is a character device"}));
 
 TEST(BadGraph, OutOfRangeNamesTheFieldAndItsRange) {
   try {

@@ -2,9 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string_view>
+
+#include "runtime/input_file.h"
 
 namespace trellis::laws {
 
@@ -114,10 +116,10 @@ std::vector<Waypoint> parse_waypoints_csv(std::istream& in, const std::string& s
 }
 
 std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw WaypointFileError(path + ": cannot open waypoint file");
-  }
+  std::string why;
+  const std::optional<std::string> text = read_input_file(path, why);
+  if (!text) throw WaypointFileError("cannot read the waypoint file: " + why);
+  std::istringstream in(*text);
   return parse_waypoints_csv(in, path);
 }
 

@@ -3,8 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <sstream>
+
+#include "runtime/input_file.h"
 
 namespace trellis::laws {
 namespace {
@@ -102,11 +104,10 @@ Scene parse_scene(const std::string& yaml_text, const std::string& source) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path);
+  std::string why;
+  const std::optional<std::string> text = read_input_file(path, why);
+  if (!text) throw SceneError("cannot read the scene file: " + why);
+  return parse_scene(*text, path);
 }
 
 }  // namespace trellis::laws

@@ -1,0 +1,9 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  c: {type: sources.constant}
+plots:
+  - file: c.png
+    panels:
+      - title: c
+        series: [c.y]
+        bands: {k: 1}

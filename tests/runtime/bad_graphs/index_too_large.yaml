@@ -1,0 +1,6 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  c: {type: sources.constant, params: {value: [1, 2]}}
+  k: {type: math.gain}
+wires:
+  - c.y[2147483647] -> k.u
