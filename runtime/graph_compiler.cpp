@@ -165,6 +165,7 @@ std::optional<SampleTime> Compiler::parse_sample_time(const ValueSpec& v) {
 }
 
 void Compiler::instantiate() {
+  g_->blocks.reserve(spec_.blocks.size());
   for (const BlockSpec& b : spec_.blocks) {
     const int index = static_cast<int>(g_->blocks.size());
     g_->block_index[b.name] = index;
