@@ -119,6 +119,11 @@ class Loader {
   // "block.param", "block.sample_time" or a parameter path -> the parameter path it takes its value from.
   std::map<std::string, std::string> bindings_;
   std::set<std::string> used_params_;  // parameter paths some `$name` refers to
+  std::map<std::string, BlockSpec*> block_index_;  // filled by resolve_params()
+  BlockSpec* block_named(const std::string& name) const {
+    const auto it = block_index_.find(name);
+    return it == block_index_.end() ? nullptr : it->second;
+  }
 };
 
 }  // namespace trellis::loading

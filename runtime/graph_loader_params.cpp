@@ -188,6 +188,9 @@ void Loader::erase_params(const std::string& name) {
 }
 
 void Loader::resolve_params() {
+  // Blocks by name, looked up once per binding (nothing adds or removes blocks from here on).
+  block_index_.clear();
+  for (BlockSpec& b : g_.blocks) block_index_[b.name] = &b;
   std::set<std::string> reported;
   for (const auto& [target, source] : bindings_) {
     const std::string root = root_of(target);
@@ -204,7 +207,7 @@ void Loader::resolve_params() {
       continue;
     }
     const auto [block_name, param] = split_target(target);
-    BlockSpec* b = g_.find_block(block_name);
+    BlockSpec* b = block_named(block_name);
     if (b == nullptr) continue;  // removed by a variant
     b->bound[param] = root;
     for (auto at = bindings_.find(target); at != bindings_.end(); at = bindings_.find(at->second))
@@ -233,7 +236,7 @@ void Loader::check_param_declaration(const SubsystemParamSpec& p) {
         sink_.error(p.loc, "parameter '" + p.path + "' is declared of kind '" + p.kind + "' but feeds " + target);
       continue;
     }
-    const BlockSpec* b = g_.find_block(block_name);
+    const BlockSpec* b = block_named(block_name);
     const BlockType* type = b == nullptr ? nullptr : Registry::global().find(b->type);
     if (type == nullptr) continue;  // the compiler reports an unknown type
     const auto spec = std::find_if(type->params.begin(), type->params.end(), [&](const ParamSpec& s) { return s.name == param; });

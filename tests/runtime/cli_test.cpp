@@ -135,4 +135,42 @@ TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
 
 TEST(Cli, UnknownCommandIsAUsageError) { EXPECT_EQ(trellis("fly").status, 1); }
 
+// A duration whose tick count overflows 64 bits is an error at the --set that gave it, not an abort.
+TEST(Cli, AnOverflowingDurationIsAnInvalidGraph) {
+  const Result r = trellis("check graphs/examples/unicycle_circle.yaml --set clock.duration=1e18");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--set clock.duration=1e18: error: clock.duration 1000000000000000000 s is more than 2^63 "
+                          "base periods of 1/100 s"),
+            std::string::npos)
+      << r.output;
+}
+
+// Graphs that used to abort the CLI (std::overflow_error, YAML::InvalidNode) or that `check` accepted and `run`
+// then read out of bounds: both commands exit 2 with the place, and nothing is run.
+TEST(Cli, HostileGraphsAreInvalidGraphsNeverAborts) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_hostile_run";
+  for (const char* file : {"export_slice_too_large.yaml", "composed_slice_too_large.yaml", "index_too_large.yaml",
+                           "sample_time_too_large.yaml", "rates_without_common_base.yaml", "duration_too_long.yaml",
+                           "series_not_a_list.yaml", "bands_not_a_list.yaml", "background_not_regular.yaml"}) {
+    const std::string path = std::string("tests/runtime/bad_graphs/") + file;
+    const Result check = trellis("check " + path);
+    EXPECT_EQ(check.status, 2) << file << "\n" << check.output;
+    EXPECT_NE(check.output.find(path + ":"), std::string::npos) << check.output;
+    fs::remove_all(dir);
+    const Result run = trellis("run " + path + " -o " + dir.string());
+    EXPECT_EQ(run.status, 2) << file << "\n" << run.output;
+    EXPECT_FALSE(fs::exists(dir)) << file;
+  }
+}
+
+// `log: {period: 0.02}` without signals is valid: it used to throw YAML::InvalidNode (SIGABRT).
+TEST(Cli, ALogWithOnlyAPeriodIsChecked) {
+  const fs::path file = fs::temp_directory_path() / "trellis_cli_log_period.yaml";
+  std::ofstream(file) << "clock: {base_period: 0.01, duration: 1}\nblocks:\n  c: {type: sources.constant}\n"
+                         "log: {period: 0.02}\n";
+  const Result r = trellis("check " + file.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  fs::remove(file);
+}
+
 }  // namespace
