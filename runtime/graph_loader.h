@@ -18,6 +18,9 @@ namespace trellis::loading {
 // Replaces a value without writing through to the YAML it was copied from (see graph_loader_params.cpp).
 void replace_value(std::optional<ValueSpec>& into, const ValueSpec& value);
 
+// How deeply subsystems may nest (an include inside an include ...): deeper is an error at the include.
+inline constexpr int kMaxSubsystemDepth = 64;
+
 // A subsystem instance's exported ports.
 struct Exports {
   std::map<std::string, std::vector<PortRef>> inputs;
@@ -116,6 +119,11 @@ class Loader {
   // "block.param", "block.sample_time" or a parameter path -> the parameter path it takes its value from.
   std::map<std::string, std::string> bindings_;
   std::set<std::string> used_params_;  // parameter paths some `$name` refers to
+  std::map<std::string, BlockSpec*> block_index_;  // filled by resolve_params()
+  BlockSpec* block_named(const std::string& name) const {
+    const auto it = block_index_.find(name);
+    return it == block_index_.end() ? nullptr : it->second;
+  }
 };
 
 }  // namespace trellis::loading

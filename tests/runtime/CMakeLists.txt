@@ -1,7 +1,7 @@
 trellis_test(runtime_tests
   SOURCES rational_test.cpp bad_graphs_test.cpp signal_layout_test.cpp graph_loading_test.cpp scheduler_test.cpp
           basic_blocks_test.cpp support_blocks_test.cpp realtime_executor_test.cpp param_test.cpp
-          subsystem_params_test.cpp finite_signals_test.cpp
+          subsystem_params_test.cpp finite_signals_test.cpp hostile_graphs_test.cpp
   LIBS trellis_runtime trellis_blocks)
 
 # Counts allocations (it interposes the C allocator), so it is a binary of its own.
@@ -14,4 +14,6 @@ add_dependencies(cli_tests trellis)
 if(TRELLIS_BUILD_BENCH)
   add_executable(runtime_bench bench_runtime.cpp)
   target_link_libraries(runtime_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
+  add_executable(graph_size_bench bench_graph_size.cpp)
+  target_link_libraries(graph_size_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
 endif()
