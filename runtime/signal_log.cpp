@@ -22,6 +22,8 @@ CsvSignalLog::CsvSignalLog(const CompiledGraph& graph, const std::string& path)
     : graph_(graph), path_(path), buffer_(kBufferBytes) {
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) throw OutputError(path, errno);
+  // The log has a buffer of its own: stdio's would only copy it, and allocate on the first write (in the loop).
+  std::setvbuf(file_, nullptr, _IONBF, 0);
   std::string header = "time";
   for (const auto& c : graph_.log_columns) header += "," + c.name;
   header += "\n";

@@ -157,6 +157,7 @@ class HeldSampleReaderBlock : public Block {
     valid_ = d.output("valid", 1, "1 while a valid " + sample + " younger than the deadline is held");
     stale_ = d.output("stale", 1, "1 - valid");
     age_ = d.output("age", 1, "age of the held " + sample + " (s, monotonic clock), +inf before the first");
+    d.may_be_infinite(age_);
     rejected_ = d.output("rejected", 1, rejected_doc);
   }
   // Writes them for the held sample's `age`; returns whether it is fresh.
