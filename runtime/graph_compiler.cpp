@@ -68,7 +68,7 @@ std::optional<Rational> Compiler::rational_setting(const ValueSpec& v, const cha
   if (!r || (positive ? !(Rational{0, 1} < *r) : *r < Rational{0, 1})) {
     sink_.error(v.loc, std::string(what) + " must be " + (positive ? "a positive" : "a non-negative") +
                            " number of seconds (e.g. 0.01 or 1/3), found " +
-                           (v.node.IsScalar() ? "'" + v.node.Scalar() + "'" : std::string(yaml_type_name(v.node))));
+                           (v.node.IsScalar() ? "'" + excerpt(v.node.Scalar()) + "'" : std::string(yaml_type_name(v.node))));
     return std::nullopt;
   }
   return r;
@@ -114,13 +114,13 @@ void Compiler::settings() {
     const std::string t = v->node.IsScalar() ? v->node.Scalar() : "";
     if (t == "cvode") s.type = SolverSettings::Type::Cvode;
     else if (t == "rk4") s.type = SolverSettings::Type::Rk4;
-    else sink_.error(v->loc, "solver.type is one of: cvode, rk4; found '" + t + "'");
+    else sink_.error(v->loc, "solver.type is one of: cvode, rk4; found '" + excerpt(t) + "'");
   }
   if (const ValueSpec* v = get("method")) {
     const std::string m = v->node.IsScalar() ? v->node.Scalar() : "";
     if (m == "adams") s.method = SolverSettings::Method::Adams;
     else if (m == "bdf") s.method = SolverSettings::Method::Bdf;
-    else sink_.error(v->loc, "solver.method is one of: adams (non-stiff), bdf (stiff); found '" + m + "'");
+    else sink_.error(v->loc, "solver.method is one of: adams (non-stiff), bdf (stiff); found '" + excerpt(m) + "'");
   }
   real("rtol", s.rtol, Interval::above(0));
   real("atol", s.atol, Interval::above(0));
@@ -142,7 +142,7 @@ std::optional<SampleTime> Compiler::parse_sample_time(const ValueSpec& v) {
     if (s == "inherited") return SampleTime::inherited();
     if (s == "constant") return SampleTime::constant();
     if (auto p = parse_rational(s); p && Rational{0, 1} < *p) return SampleTime::periodic(*p);
-    sink_.error(v.loc, "bad sample_time '" + s + "': " + expected);
+    sink_.error(v.loc, "bad sample_time '" + excerpt(s) + "': " + expected);
     return std::nullopt;
   }
   if (v.node.IsMap() && v.node["period"]) {
@@ -180,7 +180,7 @@ void Compiler::instantiate() {
       std::string hint;
       for (const auto& n : registry_.closest_names(b.type)) hint += (hint.empty() ? " (did you mean: " : ", ") + n;
       if (!hint.empty()) hint += "?)";
-      sink_.error(b.type_loc, "unknown block type '" + b.type + "'" + hint + "; 'trellis blocks' lists every type");
+      sink_.error(b.type_loc, "unknown block type '" + excerpt(b.type) + "'" + hint + "; 'trellis blocks' lists every type");
       continue;
     }
     cb.type = type;
@@ -435,7 +435,7 @@ void Compiler::outputs_used_by_log_and_metrics() {
   for (const MetricSpec& m : spec_.metrics) {
     const auto r = reductions.find(m.reduce);
     if (r == reductions.end()) {
-      sink_.error(m.loc, "metric '" + m.name + "': reduce '" + m.reduce + "' is not one of: min, max, max_abs, mean, "
+      sink_.error(m.loc, "metric '" + m.name + "': reduce '" + excerpt(m.reduce) + "' is not one of: min, max, max_abs, mean, "
                          "rms, last, integral, time_nonzero, count_rising");
       continue;
     }

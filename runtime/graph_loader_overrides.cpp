@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "runtime/graph_loader.h"
+#include "runtime/text_util.h"
 
 namespace trellis::loading {
 namespace fs = std::filesystem;
@@ -18,7 +19,7 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value, cons
     return;
   }
   if (reference_in(value.node) && scope == nullptr) {
-    sink_.error(value.loc, "'" + value.node.Scalar() + "' refers to a parameter of a graph file; -p files and --set give values");
+    sink_.error(value.loc, "'" + excerpt(value.node.Scalar()) + "' refers to a parameter of a graph file; -p files and --set give values");
     return;
   }
   if (key == "seed") {

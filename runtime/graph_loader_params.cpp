@@ -13,6 +13,7 @@
 
 #include "runtime/graph_loader.h"
 #include "runtime/registry.h"
+#include "runtime/text_util.h"
 
 namespace trellis::loading {
 namespace {
@@ -94,7 +95,7 @@ void Loader::parse_params(const YAML::Node& params, const std::string& file, con
                          return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
                        });
     if (!plain) {
-      sink_.error(at, "invalid parameter name '" + name + "' (letters, digits and '_', not starting with a digit)");
+      sink_.error(at, "invalid parameter name '" + excerpt(name) + "' (letters, digits and '_', not starting with a digit)");
       continue;
     }
     if (!d.IsMap()) {
@@ -118,7 +119,7 @@ void Loader::parse_params(const YAML::Node& params, const std::string& file, con
       p.kind = text_of(d["kind"], file, "a parameter kind");
       if (!p.kind.empty() && !kKinds.count(p.kind)) {
         std::vector<std::string> kinds(kKinds.begin(), kKinds.end());
-        sink_.error(loc_of(d["kind"], file), "unknown kind '" + p.kind + "' (expected one of: " + joined(kinds) + ")");
+        sink_.error(loc_of(d["kind"], file), "unknown kind '" + excerpt(p.kind) + "' (expected one of: " + joined(kinds) + ")");
       }
     }
     if (const YAML::Node r = d["range"]) {
@@ -267,7 +268,7 @@ void Loader::check_param_range(const SubsystemParamSpec& p) {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
       sink_.error(p.value->loc, "parameter '" + p.path + "' has a range, so its value is a number (or a list of "
-                                "numbers); found " + (n.IsScalar() ? "'" + n.Scalar() + "'" : yaml_type_name(n)));
+                                "numbers); found " + (n.IsScalar() ? "'" + excerpt(n.Scalar()) + "'" : yaml_type_name(n)));
       return;
     }
     if (!(v >= p.range->first && v <= p.range->second)) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "runtime/graph_loader.h"
+#include "runtime/text_util.h"
 
 namespace trellis::loading {
 namespace fs = std::filesystem;
@@ -48,7 +49,7 @@ void Loader::load_base(const YAML::Node& root, const std::string& file, const st
       }
       const std::string name = text_of(n, file, "a block name, {plot: FILE} or {metric: NAME}");
       if (g_.find_block(name) == nullptr && !instances_.count(name)) {
-        sink_.error(loc_of(n, file), "cannot remove '" + name + "': the base graph has no block or subsystem of that name");
+        sink_.error(loc_of(n, file), "cannot remove '" + excerpt(name) + "': the base graph has no block or subsystem of that name");
         continue;
       }
       erase_blocks(name, /*keep_wires_to_name=*/false);
@@ -67,11 +68,11 @@ void Loader::remove_output(const YAML::Node& n, const std::string& file) {
   if (const YAML::Node plot = n["plot"]) {
     const std::string name = text_of(plot, file, "the file name of a plot of the base graph");
     if (std::erase_if(g_.plots, [&](const PlotSpec& p) { return p.file == name; }) == 0)
-      sink_.error(loc_of(plot, file), "cannot remove plot '" + name + "': the base graph has no plot of that file");
+      sink_.error(loc_of(plot, file), "cannot remove plot '" + excerpt(name) + "': the base graph has no plot of that file");
   } else if (const YAML::Node metric = n["metric"]) {
     const std::string name = text_of(metric, file, "the name of a metric of the base graph");
     if (std::erase_if(g_.metrics, [&](const MetricSpec& m) { return m.name == name; }) == 0)
-      sink_.error(loc_of(metric, file), "cannot remove metric '" + name + "': the base graph has no metric of that name");
+      sink_.error(loc_of(metric, file), "cannot remove metric '" + excerpt(name) + "': the base graph has no metric of that name");
   }
 }
 

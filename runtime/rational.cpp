@@ -4,20 +4,31 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "runtime/checked_int.h"
+
 namespace trellis {
 namespace {
 
 __extension__ typedef __int128 i128;  // wide enough for products of two int64 values
 
+[[noreturn]] void overflow() { throw std::overflow_error("rational arithmetic overflow"); }
+
 std::int64_t narrow(i128 v) {
-  if (v > INT64_MAX || v < INT64_MIN) throw std::overflow_error("rational arithmetic overflow");
+  if (v > INT64_MAX || v < INT64_MIN) overflow();
   return static_cast<std::int64_t>(v);
+}
+
+// Products of two int64 values always fit in 128 bits; their sums, and the parser's powers of ten, are checked.
+i128 add(i128 a, i128 b) {
+  const auto r = checked_add(a, b);
+  if (!r) overflow();
+  return *r;
 }
 
 Rational make_wide(i128 num, i128 den) {
   if (den == 0) throw std::domain_error("rational with zero denominator");
   if (den < 0) {
-    num = -num;
+    num = -num;  // both are products or sums of int64 values, far from the i128 minimum
     den = -den;
   }
   i128 a = num < 0 ? -num : num;
@@ -41,7 +52,7 @@ std::string Rational::to_string() const {
 }
 
 Rational operator+(Rational a, Rational b) {
-  return make_wide(static_cast<i128>(a.num) * b.den + static_cast<i128>(b.num) * a.den,
+  return make_wide(add(static_cast<i128>(a.num) * b.den, static_cast<i128>(b.num) * a.den),
                    static_cast<i128>(a.den) * b.den);
 }
 Rational operator-(Rational a, Rational b) { return a + Rational{-b.num, b.den}; }
@@ -105,7 +116,11 @@ std::optional<Rational> parse_rational(std::string_view s) {
     if (i != s.size() || scale > 18 || scale < -18) return std::nullopt;
     i128 num = negative ? -mantissa : mantissa;
     i128 den = 1;
-    for (int k = 0; k < scale; ++k) num *= 10;
+    for (int k = 0; k < scale; ++k) {
+      const auto scaled = checked_mul(num, i128{10});
+      if (!scaled) return std::nullopt;
+      num = *scaled;
+    }
     for (int k = 0; k > scale; --k) den *= 10;
     return make_wide(num, den);
   } catch (const std::exception&) {

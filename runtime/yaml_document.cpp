@@ -5,6 +5,7 @@
 
 #include "runtime/input_file.h"
 #include "runtime/yaml_util.h"
+#include "runtime/text_util.h"
 
 namespace trellis {
 namespace {
@@ -24,7 +25,7 @@ void report_duplicate_keys(const YAML::Node& root, const std::string& file, Diag
           const SourceLoc at = loc_of(it->first, file);
           const auto [seen, inserted] = first_line.emplace(it->first.Scalar(), at.line);
           if (!inserted) {
-            sink.error(at, "key '" + it->first.Scalar() + "' appears twice in this map (first at line " +
+            sink.error(at, "key '" + excerpt(it->first.Scalar()) + "' appears twice in this map (first at line " +
                                std::to_string(seen->second) + "); remove one");
           }
         }

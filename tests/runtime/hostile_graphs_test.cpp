@@ -144,6 +144,13 @@ TEST(HostileGraph, AnIncludedFileIsQuotedOnlyInShortExcerpts) {
     EXPECT_EQ(e.find(std::string(200, 'x')), std::string::npos) << e.substr(0, 400);
   }
   EXPECT_NE(joined(errors).find("unknown key 'xxxxxxxxxx"), std::string::npos) << joined(errors);
+  // A key twice (a line repeated in a log file, say) is quoted the same way.
+  dir.write("repeated.yaml", long_line + ": 1\n" + long_line + ": 2\n");
+  const auto repeated = errors_of("clock: {base_period: 0.01, duration: 1}\nblocks:\n  s: {include: repeated.yaml}\n",
+                                  dir.path.string());
+  ASSERT_FALSE(repeated.empty());
+  EXPECT_NE(repeated[0].find("appears twice"), std::string::npos) << repeated[0].substr(0, 400);
+  for (const auto& e : repeated) EXPECT_LT(e.size(), 400u) << e.substr(0, 400);
 }
 
 // `log` with only a period is valid (it used to throw YAML::InvalidNode and abort the CLI).
