@@ -64,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"slice_outside_port.yaml", "12:5", "'robot.pose[2:4]' is outside the port, which has 3 elements"},
         BadGraph{"fixed_sample_time.yaml", "8:18", "has a fixed sample time (continuous)"},
         BadGraph{"missing_export.yaml", "8:5", "subsystem 'scaled' exports no input 'input' (it exports: u)"},
-        BadGraph{"second_document.yaml", "4:1", "a second YAML document ('---') begins here"},
+        BadGraph{"second_document.yaml", "3:1", "a second YAML document ('---') begins here"},
         BadGraph{"duplicate_top_key.yaml", "5:1", "key 'blocks' appears twice in this map (first at line 2)"},
         BadGraph{"empty_include.yaml", "4:14", "'include' names no file (empty path)"},
         BadGraph{"empty_base.yaml", "1:7", "'base' names no file (empty path)"},

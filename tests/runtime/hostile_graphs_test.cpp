@@ -47,11 +47,12 @@ struct TempDir {
   void write(const std::string& name, const std::string& text) const { std::ofstream(path / name) << text; }
 };
 
-// A constant driving a chain of n - 1 gains, declared last block first so that no sweep in declaration order
-// settles it in one pass.
+// A constant driving a chain of n - 1 gains of -1 (the value stays finite, so the run's finiteness check lets it
+// through, and its sign tells the number of gains passed), declared last block first so that no sweep in
+// declaration order settles it in one pass.
 std::string chain_graph(int n) {
   std::string text = "clock: {base_period: 0.01, duration: 0.03}\nblocks:\n";
-  for (int i = n - 1; i >= 1; --i) text += "  b" + std::to_string(i) + ": {type: math.gain, params: {k: 2}}\n";
+  for (int i = n - 1; i >= 1; --i) text += "  b" + std::to_string(i) + ": {type: math.gain, params: {k: -1}}\n";
   text += "  b0: {type: sources.constant, params: {value: [1, 2]}}\nwires:\n";
   for (int i = 1; i < n; ++i) text += "  - b" + std::to_string(i - 1) + ".y -> b" + std::to_string(i) + ".u\n";
   text += "log: [b" + std::to_string(n - 1) + ".y]\n";
@@ -76,10 +77,11 @@ TEST(LargeGraph, ALongChainIsOrderedAndSized) {
   sim.initialize();
   sim.step();
   const int last = g->find_block("b" + std::to_string(n - 1));
-  // 2^19999 overflows a double: the chain's end is infinite, and exactly so, not garbage from an overflowed index.
-  EXPECT_TRUE(std::isinf(g->signals[g->blocks[last].out_offset[0]]));
-  const int b10 = g->find_block("b10");
-  EXPECT_DOUBLE_EQ(g->signals[g->blocks[b10].out_offset[0] + 1], 2.0 * 1024);
+  // n - 1 = 19999 sign flips: the end is -[1, 2], exactly, not garbage from an overflowed index.
+  EXPECT_EQ(g->signals[g->blocks[last].out_offset[0]], -1.0);
+  EXPECT_EQ(g->signals[g->blocks[last].out_offset[0] + 1], -2.0);
+  const int b11 = g->find_block("b11");
+  EXPECT_EQ(g->signals[g->blocks[b11].out_offset[0] + 1], -2.0);
 }
 
 // A long algebraic loop is found and named without recursion.
