@@ -13,6 +13,7 @@ endif()
 option(TRELLIS_WITH_DDS "Build the Cyclone DDS I/O blocks and deployment executor" ON)
 option(TRELLIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRELLIS_BUILD_BENCH "Build the benchmark executables" ON)
+option(TRELLIS_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; instruments the whole build)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)             # target: yaml-cpp (0.7.0 has no namespaced target)
@@ -31,6 +32,17 @@ target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
   # initializers (HarnessOptions{.period = 0.1}); later GCCs do not.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers>)
 
+# The fuzzers need every library instrumented for coverage and the sanitizers, so the flags apply to the whole
+# build (scripts/fuzz.sh configures build-fuzz/ this way; the normal build is unchanged).
+if(TRELLIS_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TRELLIS_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every target includes from the repository root: #include "runtime/block.h".
 include_directories(${PROJECT_SOURCE_DIR})
 
@@ -45,4 +57,8 @@ if(TRELLIS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(TRELLIS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

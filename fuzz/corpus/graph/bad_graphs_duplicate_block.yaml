@@ -1,0 +1,6 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  c:
+    type: sources.constant
+  c:
+    type: sources.clock

@@ -1,0 +1,2 @@
+base: ''
+blocks: {c: {type: sources.constant}}

@@ -1,0 +1,3 @@
+blocks:
+  again:
+    include: include_cycle.yaml

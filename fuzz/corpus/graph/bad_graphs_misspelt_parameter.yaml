@@ -1,0 +1,9 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  c:
+    type: sources.constant
+    params: {valeu: [1]}
+  k:
+    type: math.gain
+wires:
+  - c.y -> k.u

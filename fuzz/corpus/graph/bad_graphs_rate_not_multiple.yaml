@@ -1,0 +1,5 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  c:
+    type: sources.clock
+    sample_time: 0.015

@@ -1,0 +1,9 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  command:
+    type: sources.constant
+    params: {value: [1, 0]}
+  robot:
+    type: plant.unicycle
+wires:
+  - command.y -> robo.u

@@ -1,0 +1,4 @@
+clock: {base_period: 0.01, duration: 1}
+blocks:
+  k:
+    type: math.gian

@@ -1,0 +1,6 @@
+// libFuzzer main of the failsafe target; the work is in entry_failsafe.cpp (shared with tests/fuzz_regressions).
+#include "fuzz/fuzz_entries.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return trellis::fuzz::fuzz_failsafe(data, size);
+}

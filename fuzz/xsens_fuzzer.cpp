@@ -1,0 +1,6 @@
+// libFuzzer main of the xsens target; the work is in entry_xsens.cpp (shared with tests/fuzz_regressions).
+#include "fuzz/fuzz_entries.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return trellis::fuzz::fuzz_xsens(data, size);
+}
