@@ -21,16 +21,26 @@ if [[ $which != all ]]; then
   targets=("$which")
 fi
 
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz.sh: installing clang" >&2
-  apt-get install -y clang >/dev/null
+# Clang 16 or later: clang 14 (Debian 12's default `clang`) rejects lambdas that capture structured bindings, a
+# C++20 feature the runtime uses. $FUZZ_CLANG (a clang++ binary) overrides the choice.
+find_clang() {
+  for v in 19 18 17 16; do
+    if command -v "clang++-$v" >/dev/null; then echo "clang++-$v"; return; fi
+  done
+}
+cxx=${FUZZ_CLANG:-$(find_clang)}
+if [[ -z $cxx ]]; then
+  echo "fuzz.sh: installing clang 16 (Debian packages clang-16, libclang-rt-16-dev, libomp-16-dev)" >&2
+  apt-get install -y clang-16 libclang-rt-16-dev libomp-16-dev >/dev/null
+  cxx=clang++-16
 fi
+cc=${cxx/clang++/clang}
 
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
   -DTRELLIS_BUILD_FUZZERS=ON -DTRELLIS_BUILD_TESTS=OFF -DTRELLIS_BUILD_BENCH=OFF -DTRELLIS_WITH_DDS=OFF \
   "${launcher[@]}" >/dev/null
 cmake --build "$build" -j"${TRELLIS_JOBS:-2}" --target "${targets[@]/%/_fuzzer}"
