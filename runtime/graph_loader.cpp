@@ -300,7 +300,8 @@ void Loader::parse_wires(const YAML::Node& wires, const std::string& file, const
 }
 
 void Loader::parse_log(const YAML::Node& log, const std::string& file, const std::string& prefix) {
-  YAML::Node signals = log;
+  // A fresh handle for the list: assigning to a handle of `log` would overwrite the document's node.
+  const YAML::Node signals = log.IsMap() ? log["signals"] : log;
   if (log.IsMap()) {
     check_keys(log, file, {"signals", "period"}, "'log'");
     if (log["period"]) {
@@ -310,7 +311,6 @@ void Loader::parse_log(const YAML::Node& log, const std::string& file, const std
         g_.log_period = ValueSpec{log["period"], loc_of(log["period"], file)};
       }
     }
-    signals = log["signals"];
     if (!signals) return;
   }
   if (!signals.IsSequence()) {

@@ -1,0 +1,212 @@
+# Experiment 8 (Sec. VI-B3, Figs. 17-19), re-enacted in simulation: the full shared controller (39) with the CBF
+# (32), lambda and time scaling, on the LIDO serpentine with the field obstacle set (orchards/lido.yaml), the field
+# world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation node) and Table III's gains.
+# The CBF turns to the left (the paper's default here: "by default, avoids the obstacle by turning to the left") and
+# avoids the moving obstacle, Obs1 and Obs3 on its own; the scripted operator forces the avoidance of Obs2 to the
+# right (between its safe circle and the last tree of the middle line), and then holds the stick at rest from
+# t = 100 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
+# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
+# This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
+# name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
+# tracking, rows, clearance, limits.
+#   trellis run graphs/exp8.yaml -o out/exp8
+name: exp8
+description: Exp 8 (field, re-enacted) - shared control with CBF, Obs2 avoided to the right by hand, stop at 100 s.
+clock: {base_period: 0.005, duration: 240}
+solver: {type: cvode, method: adams}
+seed: 8
+blocks:
+  robot:
+    type: plant.unicycle
+    params: {initial_pose: [0, 0, 0]}
+  disturbance:
+    type: world.disturbance
+    params: {C_d: 0.1, surge_share: 0.5, components: 4, min_frequency: 0.02, max_frequency: 0.5}
+  gnss:
+    type: sensors.gnss
+  imu:
+    type: sensors.imu_heading
+  pose:
+    type: estimation.pose_assembly
+  stick:
+    type: hmi.stick
+  operator:
+    type: hmi.scripted_operator
+    params:
+      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
+      # Obs2 sequence was found by a search over the segment times and positions for this seed (docs/paper.md,
+      # "Experiments", X3 and Exp 8).
+      timeline:
+        # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the last
+        # tree of the middle line (0, 4.05): slow down (pitch 0.187, about 0.3 m/s), pivot right, drive, creep
+        # west with a right roll, then a right turn around the tree end into the third aisle.
+        - {t_start: 76.0, t_end: 85.67, pitch: 0.187, roll: 0.0, grip: 1}
+        - {t_start: 85.67, t_end: 87.51, pitch: 0.0, roll: -0.4, grip: 1}
+        - {t_start: 87.51, t_end: 90.95, pitch: 0.187, roll: 0.099, grip: 1}
+        - {t_start: 90.95, t_end: 91.05, pitch: 0.0, roll: 0.4, grip: 1}
+        - {t_start: 91.05, t_end: 94.63, pitch: 0.187, roll: -0.189, grip: 1}
+        - {t_start: 94.63, t_end: 99.5, pitch: 0.187, roll: -0.087, grip: 1}
+        - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
+  obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
+    type: world.obstacles
+    params:
+      scene: orchards/lido.yaml
+      # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of
+      # the CBF's reach), so that it stays inside the trajectory plot instead of running on for ever.
+      scene_moving: false
+      path_names: Moving                 # the scene's name for it
+      paths:
+        - {path: 0, x: 5, y: 0}
+        - {path: 0, x: 34, y: 0}
+      path_motion:
+        - {speed: 0.35, r_safe: 0.6, t_start: 0}
+      path_end: stop
+  controller:
+    include: subsystems/shared_controller.yaml
+    params:
+      tracker/reference.file: orchards/lido_serpentine.csv
+      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
+  tracking:
+    type: monitor.tracking_error
+  rows:
+    type: monitor.tree_rows
+    params: {scene: orchards/lido.yaml}
+  clearance:
+    type: monitor.obstacle_distance
+  limits:
+    type: monitor.limits
+wires:
+  - disturbance.d -> robot.d
+  - robot.pose -> gnss.pose, imu.pose, rows.pose
+  - robot.pose[0:2] -> tracking.position, clearance.position
+  - controller.pose_d[0:2] -> tracking.reference
+  - controller.cbf_active -> clearance.active
+  - gnss.position -> pose.gnss_position
+  - gnss.stamp -> pose.gnss_stamp
+  - gnss.valid -> pose.gnss_valid
+  - imu.heading -> pose.heading
+  - imu.stamp -> pose.imu_stamp
+  - imu.valid -> pose.imu_valid
+  - pose.pose -> controller.pose
+  - obstacles.obstacles -> controller.obstacles, clearance.obstacles
+  - stick.stick -> controller.stick
+  - controller.mapped -> stick.target
+  - operator.hand -> stick.hand
+  - controller.u -> robot.u, limits.u
+log:
+  period: 0.05
+  signal$: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, operator.hand, controller.mapped,
+            controller.u, controller.u_a, controller.u_lambda, controller.u_o, controller.V_h, controller.weights,
+            controller.lambda, controller.V, controller.lambda_active, controller.epsilon,
+            controller.time_scale_active, controller.pose_d, controller.h, controller.B, controller.I, controller.J,
+            controller.cbf_active, controller.e_xy, controller.finished, obstacles.obstacles, tracking.e_xy,
+            rows.clearance, rows.crossings, clearance.clearance, clearance.dis2obs, clearance.nearest]
+metrics:
+  max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
+  max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
+  e_xy_rms: {signal: "tracking.e_xy[0]", reduce: rms}
+  e_xy_max: {signal: "tracking.e_xy[0]", reduce: max}
+  min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}
+  min_dis2obs: {signal: "clearance.dis2obs[0]", reduce: min}            # Eq. (48) as printed, m^2
+  row_crossings: {signal: "rows.crossings[0]", reduce: last}
+  min_row_clearance: {signal: "rows.clearance[0]", reduce: min}
+  time_scale_active_s: {signal: "controller.time_scale_active[0]", reduce: time_nonzero}
+  lambda_active_s: {signal: "controller.lambda_active[0]", reduce: time_nonzero}
+  lambda_max: {signal: "controller.lambda[0]", reduce: max}
+  cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
+  cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
+  # the stop (t = 100 s to 115 s): the command after 3 s to settle, the automatic command the operator overrides
+  max_speed_stop: {signal: "controller.u[0]", reduce: max_abs, from: 103, until: 114.7}
+  max_u_a_stop: {signal: "controller.u_a[0]", reduce: max, from: 100, until: 115}
+  e_xy_max_stop: {signal: "tracking.e_xy[0]", reduce: max, from: 100, until: 115}
+  e_xy_measured_rms: {signal: "controller.e_xy[0]", reduce: rms}
+  pose_stale_s: {signal: "pose.stale[0]", reduce: time_nonzero}
+  limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
+  finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
+plots:
+  - file: exp8.png
+    title: "Experiment 8 (field, simulated): shared control with CBF; Obs2 to the right by hand, stop at 100 s"
+    panels:
+      - title: a) Reference and actual trajectories, with obstacle locations
+        xy: true
+        background: orchards/lido.yaml
+        obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving
+        xlabel: x [m]
+        ylabel: y [m]
+        height: 1.6
+        series:
+          - {x: "controller.pose_d[0]", y: "controller.pose_d[1]", label: reference, style: dashed}
+          - {x: "robot.pose[0]", y: "robot.pose[1]", label: robot}
+      - title: "b) e^(−V_h): the operator's intent"
+        series:
+          - {y: "controller.weights[0]", label: "e^(−V_hx)"}
+          - {y: "controller.weights[1]", label: "e^(−V_hψ)", style: dashed}
+        bands:
+          - {signal: "operator.hand[0]", label: operator holds the stick}
+      - title: c) Mapped surge speed u_m and joystick pitch u_joy
+        series:
+          - {y: "controller.mapped[0]", label: u_m}
+          - {y: "stick.stick[0]", label: u_joy, style: dashed}
+      - title: d) Yaw rate r and joystick roll r_joy
+        series:
+          - {y: "controller.u[1]", label: "r [rad/s]"}
+          - {y: "stick.stick[1]", label: r_joy, style: dashed}
+        bands:
+          - {signal: "controller.cbf_active[0]", label: CBF active}
+  - file: exp8_lambda.png
+    title: "Experiment 8: effect of the λ scaling (Fig. 18)"
+    panels:
+      - title: a) Lyapunov function V and λ
+        series:
+          - {y: "controller.V[0]", label: V}
+          - {y: "controller.lambda[0]", label: λ, style: dashed}
+        bands:
+          - {signal: "controller.lambda_active[0]", label: λ-scaling active}
+      - title: b) Surge speed u and u_λ
+        ylabel: "[m/s]"
+        series:
+          - {y: "controller.u[0]", label: u}
+          - {y: "controller.u_lambda[0]", label: u_λ, style: dashed}
+        bands:
+          - {signal: "controller.lambda_active[0]", label: λ-scaling active}
+      - title: c) Yaw rate r and r_λ
+        ylabel: "[rad/s]"
+        series:
+          - {y: "controller.u[1]", label: r}
+          - {y: "controller.u_lambda[1]", label: r_λ, style: dashed}
+  - file: exp8_time_scaling.png
+    title: "Experiment 8: the reference time re-scaling (Fig. 19)"
+    panels:
+      - title: Reference x_d and robot x
+        ylabel: x [m]
+        series:
+          - {y: "controller.pose_d[0]", label: x_d}
+          - {y: "robot.pose[0]", label: x, style: dashed}
+        bands:
+          - {signal: "controller.time_scale_active[0]", label: time scaling active}
+      - title: ε and the position error (47)
+        series:
+          - {y: "controller.epsilon[0]", label: ε}
+          - {y: "tracking.e_xy[0]", label: "e_xy [m]", style: dashed}
+        bands:
+          - {signal: "controller.time_scale_active[0]", label: time scaling active}
+  - file: exp8_cbf.png
+    title: "Experiment 8: clearances and the CBF"
+    panels:
+      - title: Distance to the closest obstacle less its safe radius, dis2obs (48), footprint clearance to the rows
+        ylabel: "[m], [m²]"
+        series:
+          - {y: "clearance.clearance[0]", label: "clearance [m]"}
+          - {y: "clearance.dis2obs[0]", label: "dis2obs [m²]", style: dashed}
+          - {y: "rows.clearance[0]", label: "row clearance [m]", style: dotted}
+        bands:
+          - {signal: "controller.cbf_active[0]", label: CBF active}
+      - title: I (30) and J (31)
+        ylabel: "[1/(m² s)]"
+        series:
+          - {y: "controller.I[0]", label: I}
+          - {y: "controller.J[0]", label: J, style: dashed}
+      - title: Disturbance
+        series:
+          - {y: "disturbance.d[0]", label: "d_x [m/s]"}
+          - {y: "disturbance.d[1]", label: "d_ψ [rad/s]", style: dashed}

@@ -1,0 +1,2 @@
+# A pose wiredxceptionE.u_c
+  , robot.pose -> cbf.pose, cbf.obstazzzzzzzz-wc c.yles
