@@ -36,7 +36,7 @@ target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 # build (scripts/fuzz.sh configures build-fuzz/ this way; the normal build is unchanged).
 if(TRELLIS_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "TRELLIS_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+    message(FATAL_ERROR "TRELLIS_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-16 (or later)")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                       -g)
