@@ -303,11 +303,15 @@ int launch_command(const Options& o) {
   for (std::size_t i = 0; i < spec.processes.size() && !stop_all; ++i) {
     const ProcessSpec& p = spec.processes[i];
     running[i].spec = &p;
+    // A start delay ends early at a signal or when the deployment's duration is reached (nothing more starts).
+    const auto end_of_run = start + std::chrono::duration<double>(spec.duration_s > 0 ? spec.duration_s : 1e9);
     if (p.delay_s > 0) {
-      const auto until = Clock::now() + std::chrono::duration<double>(p.delay_s);
+      const auto until = std::min(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(p.delay_s)),
+                                  std::chrono::time_point_cast<Clock::duration>(end_of_run));
       while (Clock::now() < until && launch_signal.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    if (launch_signal.load() != 0) break;
+    if (launch_signal.load() != 0 || Clock::now() >= end_of_run) break;
     const fs::path dir = fs::path(spec.output) / p.name;
     std::error_code ec;
     fs::create_directories(dir, ec);

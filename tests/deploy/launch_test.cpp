@@ -119,6 +119,19 @@ TEST(Launch, BadLaunchFilesAreRefusedWithTheirLine) {
       << l.log();
 }
 
+// The deployment's duration ends a start delay too: nothing waits out an hour's delay after the run is over.
+TEST(Launch, TheDurationCutsAStartDelayShort) {
+  Launch l("delay");
+  const auto f = l.file("domain_id: 136\nduration: 0.5\nprocesses:\n"
+                        "  - {name: late, graph: " + graph("cmd_listener.yaml") + ", delay: 3600}\n");
+  auto launcher = l.start(f);
+  const int status = launcher->wait(30000ms);  // a hang guard, far above the 0.5 s it takes
+  ASSERT_NE(status, -1) << l.log();
+  EXPECT_TRUE(WIFEXITED(status)) << l.log();
+  EXPECT_NE(l.log().find("stopping (duration reached)"), std::string::npos) << l.log();
+  EXPECT_NE(l.log().find("late not started"), std::string::npos) << l.log();
+}
+
 // Values are checked like block parameters, all of them, each at its line and column; nothing starts.
 TEST(Launch, BadValuesAreRefusedWithTheirRangeAndPosition) {
   Launch l("badvalues");
