@@ -16,7 +16,7 @@ trellis_test(nmpc_alloc_tests SOURCES alloc_test.cpp LIBS trellis_nmpc trellis_r
 
 if(TRELLIS_BUILD_BENCH)
   # Benchmark (not a test): closed-loop orchard simulation, solve-time distribution. Results in docs/nmpc.md.
-  add_executable(nmpc_bench bench.cpp)
+  add_executable(nmpc_bench solver_bench.cpp)
   target_link_libraries(nmpc_bench PRIVATE trellis_nmpc trellis_warnings)
 endif()
 

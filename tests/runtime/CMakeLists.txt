@@ -12,8 +12,8 @@ target_compile_definitions(cli_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>
 add_dependencies(cli_tests trellis)
 
 if(TRELLIS_BUILD_BENCH)
-  add_executable(runtime_bench bench_runtime.cpp)
+  add_executable(runtime_bench runtime_bench.cpp)
   target_link_libraries(runtime_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
-  add_executable(graph_size_bench bench_graph_size.cpp)
+  add_executable(graph_size_bench graph_size_bench.cpp)
   target_link_libraries(graph_size_bench PRIVATE trellis_runtime trellis_blocks trellis_warnings)
 endif()

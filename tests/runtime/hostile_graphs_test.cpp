@@ -60,7 +60,7 @@ std::string chain_graph(int n) {
 }
 
 // A 20,000-block chain compiles (no recursion deep enough to overflow the stack), in the order of the chain,
-// with every width inferred, and runs to the right value. Timing is the benchmark's business (bench_graph_size).
+// with every width inferred, and runs to the right value. Timing is the benchmark's business (graph_size_bench).
 TEST(LargeGraph, ALongChainIsOrderedAndSized) {
   constexpr int n = 20000;
   auto g = compile_graph(load_graph_text(chain_graph(n), "chain.yaml", "."));
