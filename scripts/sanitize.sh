@@ -38,4 +38,5 @@ cmake --build "$build" -j"$jobs" --target $targets
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$root"
-ctest --test-dir "$build" -E "${excluded%\$}\\." --output-on-failure -j"$jobs" --timeout 1800 "$@"
+# Their tests, and the placeholder CTest adds for an executable that was not built (NAME_NOT_BUILT).
+ctest --test-dir "$build" -E "${excluded%\$}(\\.|_NOT_BUILT)" --output-on-failure -j"$jobs" --timeout 1800 "$@"
