@@ -50,6 +50,64 @@ std::string signal_name(int sig) {
   return "signal " + std::to_string(sig);
 }
 
+// The run's own figures, the graph's reductions and what blocks report, in metrics.json's order.
+void report_run(const CompiledGraph& graph, const Simulator& sim, RunResult& result, std::vector<std::int64_t>& tick_ns,
+                const std::string& failure, const RealtimeStats* realtime, const SignalMetrics& signal_metrics) {
+  MetricsReport& m = result.metrics;
+  m.set("graph", graph.name);
+  m.set("status", std::string(!failure.empty() ? "failed" : result.interrupted_by != 0 ? "interrupted" : "completed"));
+  if (!failure.empty()) m.set("error", failure);
+  if (result.interrupted_by != 0) m.set("interrupted_by", signal_name(result.interrupted_by));
+  m.set("ticks", result.ticks);
+  m.set("sim_time_s", result.sim_time_s);
+  m.set("wall_time_s", result.wall_time_s);
+  m.set("base_period_s", graph.base_period.to_double());
+  m.set("tick_time_ns_median", percentile(tick_ns, 0.5));
+  m.set("tick_time_ns_p99", percentile(tick_ns, 0.99));
+  m.set("tick_time_ns_max", tick_ns.empty() ? 0.0 : static_cast<double>(*std::max_element(tick_ns.begin(), tick_ns.end())));
+  m.set("realtime_factor", result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
+  const IntegratorStats s = sim.integrator_stats();
+  m.set("solver", std::string(sim.integrator_name()));
+  m.set("solver_steps", s.steps);
+  m.set("solver_derivative_evaluations", s.derivative_evaluations);
+  m.set("solver_resets", s.resets);
+  if (realtime != nullptr) {
+    m.set("tick_time_ns_median", realtime->compute_ns_median);
+    m.set("tick_time_ns_p99", realtime->compute_ns_p99);
+    m.set("tick_time_ns_max", realtime->compute_ns_max);
+    realtime->report(m);
+  }
+  signal_metrics.report(m);
+  for (const CompiledBlock& b : graph.blocks) b.block->report(m);
+}
+
+// Initializes `sim` and steps it to its final tick (or until options.interrupt is set), timing each tick; a
+// failure is caught into `failure` ("at t = ... s (tick k): why"). Terminates the blocks either way.
+RunResult step_to_the_end(Simulator& sim, const RunOptions& options, std::vector<std::int64_t>& tick_ns,
+                          std::string& failure) {
+  using Clock = std::chrono::steady_clock;
+  const CompiledGraph& graph = sim.graph();
+  tick_ns.reserve(static_cast<std::size_t>(graph.final_tick + 1));
+  RunResult result;
+  const auto start = Clock::now();
+  try {
+    sim.initialize();
+    for (bool more = true; more;) {
+      if (options.interrupt != nullptr && (result.interrupted_by = options.interrupt->load()) != 0) break;
+      const auto before = Clock::now();
+      more = sim.step();
+      tick_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - before).count());
+    }
+  } catch (const std::exception& e) {
+    failure = "at t = " + std::to_string(sim.time()) + " s (tick " + std::to_string(sim.next_tick()) + "): " + e.what();
+  }
+  sim.terminate();
+  result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  result.ticks = static_cast<std::int64_t>(tick_ns.size());
+  result.sim_time_s = result.ticks > 0 ? graph.time_of(result.ticks - 1) : 0.0;
+  return result;
+}
+
 // Prepares the run folder and writes graph.yaml; opens the log (as signals.csv.partial); the caller runs the
 // ticks, then finish() completes the files.
 class RunOutputs {
@@ -82,32 +140,8 @@ class RunOutputs {
         failure = std::string("figures: ") + e.what();
       }
     }
+    report_run(graph_, sim, result, tick_ns, failure, realtime, signal_metrics_);
     MetricsReport& m = result.metrics;
-    m.set("graph", graph_.name);
-    m.set("status", std::string(!failure.empty() ? "failed" : result.interrupted_by != 0 ? "interrupted" : "completed"));
-    if (!failure.empty()) m.set("error", failure);
-    if (result.interrupted_by != 0) m.set("interrupted_by", signal_name(result.interrupted_by));
-    m.set("ticks", result.ticks);
-    m.set("sim_time_s", result.sim_time_s);
-    m.set("wall_time_s", result.wall_time_s);
-    m.set("base_period_s", graph_.base_period.to_double());
-    m.set("tick_time_ns_median", percentile(tick_ns, 0.5));
-    m.set("tick_time_ns_p99", percentile(tick_ns, 0.99));
-    m.set("tick_time_ns_max", tick_ns.empty() ? 0.0 : static_cast<double>(*std::max_element(tick_ns.begin(), tick_ns.end())));
-    m.set("realtime_factor", result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
-    const IntegratorStats s = sim.integrator_stats();
-    m.set("solver", std::string(sim.integrator_name()));
-    m.set("solver_steps", s.steps);
-    m.set("solver_derivative_evaluations", s.derivative_evaluations);
-    m.set("solver_resets", s.resets);
-    if (realtime != nullptr) {
-      m.set("tick_time_ns_median", realtime->compute_ns_median);
-      m.set("tick_time_ns_p99", realtime->compute_ns_p99);
-      m.set("tick_time_ns_max", realtime->compute_ns_max);
-      realtime->report(m);
-    }
-    signal_metrics_.report(m);
-    for (const CompiledBlock& b : graph_.blocks) b.block->report(m);
     try {
       m.write_json(path_in(dir_, "metrics.json"));
     } catch (const OutputError& e) {
@@ -154,7 +188,6 @@ void remove_earlier_run(const CompiledGraph& graph, const std::string& dir) {
 }
 
 RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir, const RunOptions& options) {
-  using Clock = std::chrono::steady_clock;
   if (graph.runs_forever) {
     throw RunError("clock.duration is 'forever', which only a deployment runs (trellis deploy); for a simulation "
                    "give a duration, e.g. --set clock.duration=60");
@@ -162,29 +195,22 @@ RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir, co
   Simulator sim(graph);
   RunOutputs outputs(graph, output_dir, sim);
   std::vector<std::int64_t> tick_ns;
-  tick_ns.reserve(static_cast<std::size_t>(graph.final_tick + 1));
-
   std::string failure;
-  int interrupted_by = 0;
-  const auto start = Clock::now();
-  try {
-    sim.initialize();
-    for (bool more = true; more;) {
-      if (options.interrupt != nullptr && (interrupted_by = options.interrupt->load()) != 0) break;
-      const auto before = Clock::now();
-      more = sim.step();
-      tick_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - before).count());
-    }
-  } catch (const std::exception& e) {
-    failure = "at t = " + std::to_string(sim.time()) + " s (tick " + std::to_string(sim.next_tick()) + "): " + e.what();
-  }
-  sim.terminate();
-  RunResult result;
-  result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  result.ticks = static_cast<std::int64_t>(tick_ns.size());
-  result.sim_time_s = result.ticks > 0 ? graph.time_of(result.ticks - 1) : 0.0;
-  result.interrupted_by = interrupted_by;
+  RunResult result = step_to_the_end(sim, options, tick_ns, failure);
   outputs.finish(result, sim, tick_ns, failure, nullptr, options);
+  if (!failure.empty()) throw RunError(failure);
+  return result;
+}
+
+RunResult run_for_metrics(CompiledGraph& graph, const RunOptions& options) {
+  if (graph.runs_forever) throw RunError("clock.duration is 'forever', which only a deployment runs");
+  Simulator sim(graph);
+  SignalMetrics signal_metrics(graph);
+  sim.add_observer(&signal_metrics);
+  std::vector<std::int64_t> tick_ns;
+  std::string failure;
+  RunResult result = step_to_the_end(sim, options, tick_ns, failure);
+  report_run(graph, sim, result, tick_ns, failure, nullptr, signal_metrics);
   if (!failure.empty()) throw RunError(failure);
   return result;
 }

@@ -45,6 +45,10 @@ struct RunResult {
 // an interrupted run returns normally with interrupted_by set.
 RunResult run_simulation(CompiledGraph& graph, const std::string& output_dir, const RunOptions& options = {});
 
+// Runs `graph` to its final tick like run_simulation, but writes nothing: the result's metrics are what
+// metrics.json would hold (a campaign's run, apps/trellis/sweep). Throws RunError with the failure.
+RunResult run_for_metrics(CompiledGraph& graph, const RunOptions& options = {});
+
 // Runs `graph` on the wall clock (deployment) until it ends, the duration passes, or options.stop is set; the
 // real-time statistics (latency, jitter, overruns) join metrics.json.
 RunResult run_realtime(CompiledGraph& graph, const std::string& output_dir, const RealtimeOptions& options);

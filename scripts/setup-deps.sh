@@ -10,6 +10,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools      # idlc lives in cyclonedds-tools
   coinor-libipopt-dev                  # reference solver for the NMPC tests
   zlib1g-dev libfreetype-dev fonts-dejavu-core   # PNG plots
+  libopenmpi-dev openmpi-bin           # trellis sweep across an MPI job (optional for the build; tested)
 )
 
 missing=()

@@ -1,5 +1,21 @@
-add_executable(trellis main.cpp commands.cpp params_command.cpp plots.cpp launch.cpp)
-target_link_libraries(trellis PRIVATE trellis_runtime trellis_blocks trellis_plot trellis_warnings)
+# The campaign runner (trellis sweep): a library so that its tests can reach its parts. Under MPI (optional,
+# Open MPI from scripts/setup-deps.sh) rank 0 gathers the ranks' rows; without it the cluster is one process.
+find_package(MPI COMPONENTS C QUIET)
+add_library(trellis_sweep STATIC
+  sweep/campaign_loader.cpp sweep/campaign_probe.cpp sweep/sampling.cpp sweep/run_table.cpp sweep/run_one.cpp
+  sweep/process_pool.cpp sweep/summary.cpp sweep/campaign_plots.cpp
+  $<IF:$<BOOL:${MPI_C_FOUND}>,sweep/cluster_mpi.cpp,sweep/cluster_single.cpp>)
+target_link_libraries(trellis_sweep PUBLIC trellis_runtime trellis_plot PRIVATE trellis_warnings)
+if(MPI_C_FOUND)
+  target_link_libraries(trellis_sweep PUBLIC MPI::MPI_C)
+  target_compile_definitions(trellis_sweep PUBLIC TRELLIS_HAVE_MPI)
+  message(STATUS "trellis sweep: MPI found (${MPI_C_LIB_NAMES}); mpirun -np N trellis sweep shares a campaign")
+else()
+  message(STATUS "trellis sweep: MPI not found; campaigns split across machines with --shard and sweep merge")
+endif()
+
+add_executable(trellis main.cpp commands.cpp params_command.cpp plots.cpp launch.cpp sweep_command.cpp)
+target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings)
 # I/O block libraries (OBJECT libraries, so that their registrations are linked) join when they are built.
 foreach(io_blocks trellis_dds_blocks trellis_driver_blocks)
   if(TARGET ${io_blocks})

@@ -27,6 +27,10 @@ struct Options {
   int rt_priority = 0;
   int cpu = -1;
   bool lock_memory = false;
+  // sweep
+  int jobs = 0;  // 0: one per core (one per MPI rank under mpirun)
+  bool resume = false;
+  int shard_index = 0, shard_count = 1;
 };
 
 int run_command(const Options& options);
@@ -36,5 +40,6 @@ int draw_command(const Options& options);
 int deploy_command(const Options& options);
 int launch_command(const Options& options);  // apps/trellis/launch.cpp
 int params_command(const Options& options);  // apps/trellis/params_command.cpp
+int sweep_command(const Options& options);   // apps/trellis/sweep_command.cpp
 
 }  // namespace trellis::cli

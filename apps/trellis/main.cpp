@@ -30,6 +30,12 @@ void usage(std::FILE* to) {
       "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
       "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
       "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
+      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [-q]\n"
+      "      a campaign: the campaign's base graph run with parameters from grids and distributions, in N worker\n"
+      "      processes (default: one per core; under mpirun, across the MPI job); writes DIR/runs.csv (a row per\n"
+      "      run, appended as it finishes), summary.json, the campaign's figures (DIR defaults to out/<campaign>).\n"
+      "      --resume continues an interrupted campaign; --shard I/N runs only the runs k with k % N == I\n"
+      "  trellis sweep merge CAMPAIGN.yaml SHARD_DIR... -o DIR   one campaign from its shards (docs/campaigns.md)\n"
       "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
       "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
       "      stop them in reverse order and report how each ended (docs/deploy.md)\n"
@@ -60,6 +66,30 @@ bool read_deploy_option(const std::string& flag, const char* text, trellis::cli:
   return true;
 }
 
+// --jobs N (a whole number in [1, 1024]) or --shard I/N (0 <= I < N <= 1e6); false, with a message, otherwise.
+bool read_sweep_option(const std::string& flag, const std::string& text, trellis::cli::Options& options) {
+  auto whole = [](const std::string& s, long long high, int& into) {
+    char* end = nullptr;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || v < 0 || v > high) return false;
+    into = static_cast<int>(v);
+    return true;
+  };
+  if (flag == "--jobs") {
+    if (whole(text, 1024, options.jobs) && options.jobs >= 1) return true;
+    std::fprintf(stderr, "trellis: --jobs takes a whole number of worker processes in [1, 1024], got '%s'\n", text.c_str());
+    return false;
+  }
+  const auto slash = text.find('/');
+  if (slash != std::string::npos && whole(text.substr(0, slash), 1000000, options.shard_index) &&
+      whole(text.substr(slash + 1), 1000000, options.shard_count) && options.shard_count >= 1 &&
+      options.shard_index < options.shard_count) {
+    return true;
+  }
+  std::fprintf(stderr, "trellis: --shard takes I/N with 0 <= I < N <= 1000000 (shard I of N), got '%s'\n", text.c_str());
+  return false;
+}
+
 // Runs the command named on the command line.
 int dispatch(const std::string& command, const trellis::cli::Options& options) {
   using namespace trellis::cli;
@@ -69,6 +99,7 @@ int dispatch(const std::string& command, const trellis::cli::Options& options) {
   if (command == "blocks") return blocks_command(options);
   if (command == "draw") return draw_command(options);
   if (command == "launch") return launch_command(options);
+  if (command == "sweep") return sweep_command(options);
   if (command == "deploy") return deploy_command(options);
   std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
   usage(stderr);
@@ -106,6 +137,12 @@ int main(int argc, char** argv) {
       const char* v = value(a.c_str());
       if (!v) return kUsage;
       if (!read_deploy_option(a, v, options)) return kInvalidValue;
+    } else if (a == "--jobs" || a == "-j" || a == "--shard") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      if (!read_sweep_option(a == "-j" ? "--jobs" : a, v, options)) return kInvalidValue;
+    } else if (a == "--resume") {
+      options.resume = true;
     } else if (a == "--lock-memory") {
       options.lock_memory = true;
     } else if (a == "--no-plots") {
