@@ -1,6 +1,7 @@
 #pragma once
 // The CLI's commands; each returns the process exit status.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct Options {
   int jobs = 0;  // 0: one per core (one per MPI rank under mpirun)
   bool resume = false;
   int shard_index = 0, shard_count = 1;
+  std::int64_t samples = 0;  // 0: the campaign file's
 };
 
 int run_command(const Options& options);

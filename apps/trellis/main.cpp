@@ -30,11 +30,12 @@ void usage(std::FILE* to) {
       "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
       "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
       "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
-      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [-q]\n"
+      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [--samples N] [--set ...] [-q]\n"
       "      a campaign: the campaign's base graph run with parameters from grids and distributions, in N worker\n"
       "      processes (default: one per core; under mpirun, across the MPI job); writes DIR/runs.csv (a row per\n"
       "      run, appended as it finishes), summary.json, the campaign's figures (DIR defaults to out/<campaign>).\n"
-      "      --resume continues an interrupted campaign; --shard I/N runs only the runs k with k % N == I\n"
+      "      --resume continues an interrupted campaign; --shard I/N runs only the runs k with k % N == I;\n"
+      "      --samples replaces the file's samples, --set and -p apply to every run (all part of the campaign)\n"
       "  trellis sweep merge CAMPAIGN.yaml SHARD_DIR... -o DIR   one campaign from its shards (docs/campaigns.md)\n"
       "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
       "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
@@ -66,7 +67,8 @@ bool read_deploy_option(const std::string& flag, const char* text, trellis::cli:
   return true;
 }
 
-// --jobs N (a whole number in [1, 1024]) or --shard I/N (0 <= I < N <= 1e6); false, with a message, otherwise.
+// --jobs N (a whole number in [1, 1024]), --shard I/N (0 <= I < N <= 1e6) or --samples N (in [1, 1e9]); false,
+// with a message, otherwise.
 bool read_sweep_option(const std::string& flag, const std::string& text, trellis::cli::Options& options) {
   auto whole = [](const std::string& s, long long high, int& into) {
     char* end = nullptr;
@@ -75,6 +77,15 @@ bool read_sweep_option(const std::string& flag, const std::string& text, trellis
     into = static_cast<int>(v);
     return true;
   };
+  if (flag == "--samples") {
+    int samples = 0;
+    if (whole(text, 1000000000, samples) && samples >= 1) {
+      options.samples = samples;
+      return true;
+    }
+    std::fprintf(stderr, "trellis: --samples takes a whole number of draws per grid point in [1, 1e9], got '%s'\n", text.c_str());
+    return false;
+  }
   if (flag == "--jobs") {
     if (whole(text, 1024, options.jobs) && options.jobs >= 1) return true;
     std::fprintf(stderr, "trellis: --jobs takes a whole number of worker processes in [1, 1024], got '%s'\n", text.c_str());
@@ -137,7 +148,7 @@ int main(int argc, char** argv) {
       const char* v = value(a.c_str());
       if (!v) return kUsage;
       if (!read_deploy_option(a, v, options)) return kInvalidValue;
-    } else if (a == "--jobs" || a == "-j" || a == "--shard") {
+    } else if (a == "--jobs" || a == "-j" || a == "--shard" || a == "--samples") {
       const char* v = value(a.c_str());
       if (!v) return kUsage;
       if (!read_sweep_option(a == "-j" ? "--jobs" : a, v, options)) return kInvalidValue;

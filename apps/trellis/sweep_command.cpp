@@ -56,9 +56,9 @@ std::string hex(std::uint64_t v) {
   return text;
 }
 
-std::optional<Campaign> load(const std::string& file, bool quiet, int& status) {
+std::optional<Campaign> load(const std::string& file, const Options& o, bool quiet, int& status) {
   try {
-    Campaign c = load_campaign(file);
+    Campaign c = load_campaign(file, CampaignOptions{o.load.override_files, o.load.sets, o.samples});
     if (!quiet)
       for (const std::string& w : c.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     return c;
@@ -211,7 +211,7 @@ int run_campaign(const Options& o) {
   Cluster cluster;
   const bool writer = cluster.rank() == 0;
   int status = kOk;
-  const auto campaign = load(o.positional[0], o.quiet || !writer, status);
+  const auto campaign = load(o.positional[0], o, o.quiet || !writer, status);
   if (!campaign) return status;
   const Campaign& c = *campaign;
   const std::string dir = o.output.empty() ? "out/" + c.name : o.output;
@@ -314,7 +314,7 @@ int merge_shards(const Options& o) {
     return kUsage;
   }
   int status = kOk;
-  const auto campaign = load(o.positional[1], o.quiet, status);
+  const auto campaign = load(o.positional[1], o, o.quiet, status);
   if (!campaign) return status;
   const Campaign& c = *campaign;
   std::vector<std::string> tables;

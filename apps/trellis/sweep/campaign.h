@@ -98,9 +98,17 @@ struct Campaign {
   bool sets_derived_seed() const;
 };
 
+// What the command line adds to a campaign file: -p files and --set overrides for every run (after the file's),
+// and --samples in place of the file's `samples` (to try a campaign small first). Part of the fingerprint.
+struct CampaignOptions {
+  std::vector<std::string> param_files;
+  std::vector<std::string> sets;
+  std::int64_t samples = 0;  // 0: the file's
+};
+
 // Reads and checks a campaign file: its keys, the distributions, that the base graph loads and compiles with
 // every varied path at a representative value and at each end of its range (each grid and choice value), and
 // that every named metric is one the graph reports. Throws GraphError with every problem at file:line:column.
-Campaign load_campaign(const std::string& path);
+Campaign load_campaign(const std::string& path, const CampaignOptions& options = {});
 
 }  // namespace trellis::sweep

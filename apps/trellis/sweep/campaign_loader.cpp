@@ -521,8 +521,12 @@ bool Predicate::holds(double v) const {
 
 std::int64_t Campaign::run_count() const {
   std::int64_t n = samples;
-  for (const VariedParam& v : vary)
-    if (v.distribution.kind == Distribution::Kind::Grid) n *= static_cast<std::int64_t>(v.distribution.values.size());
+  for (const VariedParam& v : vary) {
+    if (v.distribution.kind != Distribution::Kind::Grid) continue;
+    const auto product = checked_mul(n, static_cast<std::int64_t>(v.distribution.values.size()));
+    if (!product) return std::numeric_limits<std::int64_t>::max();  // refused by load_campaign
+    n = *product;
+  }
   return n;
 }
 
@@ -533,13 +537,20 @@ bool Campaign::sets_derived_seed() const {
   return true;
 }
 
-Campaign load_campaign(const std::string& path) {
+Campaign load_campaign(const std::string& path, const CampaignOptions& options) {
   DiagnosticSink sink;
   const auto root = load_yaml_file(path, {path, 0, 0}, "campaign file", sink);
   sink.throw_if_any();
   CampaignReader reader(path, sink);
   Campaign c = reader.read(*root);
   sink.throw_if_any();
+  c.param_files.insert(c.param_files.end(), options.param_files.begin(), options.param_files.end());
+  c.sets.insert(c.sets.end(), options.sets.begin(), options.sets.end());
+  if (options.samples > 0) c.samples = options.samples;
+  if (c.run_count() > kMaxRuns || c.run_count() <= 0) {
+    sink.error({path, 0, 0}, "the campaign has more than " + std::to_string(kMaxRuns) + " runs (samples times the grid sizes)");
+    sink.throw_if_any();
+  }
   probe_base_graph(c, reader.metric_refs(), reader.scatter_axes_, reader.set_locs(), sink);
   sink.throw_if_any();
   return c;

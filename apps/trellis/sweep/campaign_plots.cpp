@@ -45,6 +45,12 @@ plot::Panel histogram(const std::string& metric, std::vector<double> v) {
   s.x.push_back(start + bins * width);
   s.y.push_back(0);
   p.series.push_back(std::move(s));
+  // The edges between neighbouring bars, up to the lower of the two.
+  for (int b = 1; b < bins; ++b) {
+    const double x = start + b * width;
+    const int h = std::min(count[static_cast<std::size_t>(b - 1)], count[static_cast<std::size_t>(b)]);
+    if (h > 0) p.segments.push_back({.x0 = x, .y0 = 0, .x1 = x, .y1 = static_cast<double>(h), .color = plot::kTab10[0], .width_px = 1.0});
+  }
   p.ylim = plot::Limits{0.0, 1.08 * std::max(1, *std::max_element(count.begin(), count.end()))};
   p.legend = false;
   return p;

@@ -117,6 +117,10 @@ std::uint64_t fingerprint(const Campaign& c, const CompiledGraph& g) {
     }
   }
   std::uint64_t h = 0xcbf29ce484222325ULL;
+  // What the command line added (campaign.h, CampaignOptions) changes the runs as much as a file does.
+  h = fnv1a(h, "samples " + std::to_string(c.samples) + '\0');
+  for (const std::string& s : c.sets) h = fnv1a(h, "set " + s + '\0');
+  for (const std::string& p : c.param_files) h = fnv1a(h, "params " + p + '\0');
   for (const std::string& f : files) {
     std::string why;
     h = fnv1a(h, f + '\0' + read_input_file(f, why).value_or("(unreadable: " + why + ")") + '\0');
