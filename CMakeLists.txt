@@ -22,6 +22,7 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixd
 find_package(ZLIB REQUIRED)                 # PNG plots
 find_package(Freetype REQUIRED)             # text in PNG plots
 find_package(Threads REQUIRED)
+find_package(MPI COMPONENTS C QUIET)         # optional: trellis sweep across the ranks of an MPI job
 
 # Warnings for our own code only.
 add_library(trellis_warnings INTERFACE)

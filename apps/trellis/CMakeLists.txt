@@ -1,6 +1,5 @@
 # The campaign runner (trellis sweep): a library so that its tests can reach its parts. Under MPI (optional,
 # Open MPI from scripts/setup-deps.sh) rank 0 gathers the ranks' rows; without it the cluster is one process.
-find_package(MPI COMPONENTS C QUIET)
 add_library(trellis_sweep STATIC
   sweep/campaign_loader.cpp sweep/campaign_probe.cpp sweep/sampling.cpp sweep/run_table.cpp sweep/run_one.cpp
   sweep/process_pool.cpp sweep/summary.cpp sweep/campaign_plots.cpp
