@@ -10,6 +10,7 @@
 #include "runtime/checked_int.h"
 #include "runtime/graph_compiler.h"
 #include "runtime/param_convert.h"
+#include "runtime/param_element.h"
 #include "runtime/text_util.h"
 #include "runtime/yaml_util.h"
 
@@ -56,6 +57,16 @@ int index_of_output(const Declarations& d, const std::string& name) {
   for (std::size_t i = 0; i < d.outputs().size(); ++i)
     if (d.outputs()[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+// " (its elements set by overrides: static[0].r_safe at --set ...)": where the value a block complains about was
+// changed, beside where it was written.
+std::string element_overrides_note(const BlockSpec& b, const std::string& param) {
+  std::string note;
+  for (const ElementOverride& e : b.element_overrides) {
+    if (e.param == param) note += (note.empty() ? "" : ", ") + e.path() + " at " + e.value.loc.str();
+  }
+  return note.empty() ? note : " (its elements set by overrides: " + note + ")";
 }
 
 }  // namespace
@@ -186,44 +197,56 @@ void Compiler::instantiate() {
     cb.type = type;
 
     bool params_ok = true;
-    for (const auto& [name, value] : b.params) {
+    auto check_declared = [&](const std::string& name, const SourceLoc& loc) {
       const bool declared = std::any_of(type->params.begin(), type->params.end(),
                                         [&](const ParamSpec& p) { return p.name == name; });
       if (!declared) {
         std::string list;
         std::vector<std::string> names;
         for (const auto& p : type->params) list += (list.empty() ? "" : ", ") + p.name, names.push_back(p.name);
-        sink_.error(value.loc, "block '" + b.name + "' (" + b.type + ") has no parameter '" + name +
-                                   "' (its parameters: " + (list.empty() ? "none" : list) + ")" +
-                                   did_you_mean(nearest_names(name, names)));
+        sink_.error(loc, "block '" + b.name + "' (" + b.type + ") has no parameter '" + name + "' (its parameters: " +
+                             (list.empty() ? "none" : list) + ")" + did_you_mean(nearest_names(name, names)));
         params_ok = false;
       }
-    }
+    };
+    for (const auto& [name, value] : b.params) check_declared(name, value.loc);
+    for (const ElementOverride& e : b.element_overrides) check_declared(e.param, e.value.loc);
     std::vector<ParamValue> values;
     for (const ParamSpec& p : type->params) {
       const auto given = std::find_if(b.params.begin(), b.params.end(), [&](const auto& kv) { return kv.first == p.name; });
-      if (given == b.params.end()) {
-        cb.param_sources.push_back({});
-        cb.param_given.push_back(false);
-        if (p.is_required()) {
-          sink_.error(b.loc, "block '" + b.name + "' (" + b.type + ") needs parameter '" + p.name + "': " +
-                                 p.describe_expected() + (p.doc.empty() ? "" : " (" + p.doc + ")"));
-          params_ok = false;
-          values.emplace_back(0.0);
-        } else {
-          values.push_back(*p.default_value);
-        }
+      const auto first_element = std::find_if(b.element_overrides.begin(), b.element_overrides.end(),
+                                              [&](const ElementOverride& e) { return e.param == p.name; });
+      cb.param_sources.push_back(given == b.params.end() ? ValueSpec{} : given->second);
+      cb.param_given.push_back(given != b.params.end());
+      if (given == b.params.end() && p.is_required()) {
+        // Reported at the element override, if there is one: it changes a value the block does not have.
+        const bool element = first_element != b.element_overrides.end();
+        sink_.error(element ? first_element->value.loc : b.loc,
+                    "block '" + b.name + "' (" + b.type + ") needs parameter '" + p.name + "'" +
+                        (element ? " as a whole (the override of " + first_element->path() + " sets one element)"
+                                 : "") +
+                        ": " + p.describe_expected() + (p.doc.empty() ? "" : " (" + p.doc + ")"));
+        params_ok = false;
+        values.emplace_back(0.0);
         continue;
       }
-      cb.param_sources.push_back(given->second);
-      cb.param_given.push_back(true);
       std::string why;
-      if (auto v = convert_param(p, given->second, why)) {
+      if (given == b.params.end()) {
+        values.push_back(*p.default_value);
+      } else if (auto v = convert_param(p, given->second, why)) {
         values.push_back(std::move(*v));
       } else {
         sink_.error(given->second.loc, "block '" + b.name + "' (" + b.type + "): " + why);
         params_ok = false;
         values.emplace_back(0.0);
+        continue;
+      }
+      for (auto e = first_element; e != b.element_overrides.end(); ++e) {
+        if (e->param != p.name) continue;
+        if (!apply_element_override(p, values.back(), *e, why)) {
+          sink_.error(e->value.loc, "block '" + b.name + "' (" + b.type + "): " + why);
+          params_ok = false;
+        }
       }
     }
     if (!params_ok) continue;
@@ -236,7 +259,8 @@ void Compiler::instantiate() {
       for (const auto& [name, value] : b.params)
         if (name == e.param()) where = value.loc;
       sink_.error(where, "block '" + b.name + "' (" + b.type + "): " +
-                             (e.param().empty() ? "" : "parameter '" + e.param() + "': ") + e.what());
+                             (e.param().empty() ? "" : "parameter '" + e.param() + "': ") + e.what() +
+                             element_overrides_note(b, e.param()));
       continue;
     } catch (const std::exception& e) {
       sink_.error(b.loc, "block '" + b.name + "' (" + b.type + ") could not be configured: " + e.what());
@@ -385,11 +409,14 @@ void Compiler::check_resolved() {
       b.block->check();
     } catch (const ParamError& e) {
       SourceLoc where = b.loc;
-      if (const BlockSpec* spec = spec_.find_block(b.name))
+      std::string note;
+      if (const BlockSpec* spec = spec_.find_block(b.name)) {
         for (const auto& [name, value] : spec->params)
           if (name == e.param()) where = value.loc;
+        note = element_overrides_note(*spec, e.param());
+      }
       sink_.error(where, "block '" + b.name + "' (" + b.type->name + "): " +
-                             (e.param().empty() ? "" : "parameter '" + e.param() + "': ") + e.what());
+                             (e.param().empty() ? "" : "parameter '" + e.param() + "': ") + e.what() + note);
     } catch (const std::exception& e) {
       sink_.error(b.loc, "block '" + b.name + "' (" + b.type->name + "): " + e.what());
     }

@@ -225,11 +225,12 @@ void Loader::parse_include(const std::string& name, const YAML::Node& spec, cons
     const std::string instance = prefix + name;
     for (auto p = params.begin(); p != params.end(); ++p) {
       const std::string k = p->first.Scalar();
+      const std::string target = split_element_selector(k).first;  // "w" of "w[0]"
       const ValueSpec value{p->second, loc_of(p->second, file)};
-      if (k.find('.') != std::string::npos) {
+      if (target.find('.') != std::string::npos) {
         apply_override(inner_prefix + k, value, &prefix);
-      } else if (params_.count(instance + "." + k)) {
-        set_param(instance + "." + k, value, &prefix);
+      } else if (params_.count(instance + "." + target)) {
+        apply_override(instance + "." + k, value, &prefix);
       } else if (p->second.IsMap()) {
         for (auto q = p->second.begin(); q != p->second.end(); ++q) {
           apply_override(inner_prefix + k + "." + q->first.Scalar(), {q->second, loc_of(q->second, file)}, &prefix);

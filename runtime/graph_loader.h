@@ -101,9 +101,13 @@ class Loader {
   std::string root_of(const std::string& key) const;
   // Sets a parameter (the one it takes its value from, if it is bound) to a value or a `$name` of `scope`.
   void set_param(const std::string& path, const ValueSpec& value, const std::string* scope);
+  // Sets an element of that parameter's value, for the block parameters it feeds to apply.
+  void set_param_element(const std::string& path, const ElementSelector& element, const ValueSpec& value);
   std::vector<std::string> params_of(const std::string& prefix) const;  // declared names at one level
   void erase_params(const std::string& name);
   void check_param_range(const SubsystemParamSpec& p);
+  // `value` (the parameter's, or an element an override set) within p's declared range; `what` names it.
+  bool check_in_param_range(const SubsystemParamSpec& p, const std::string& what, const ValueSpec& value);
   void check_param_declaration(const SubsystemParamSpec& p);
   std::string unknown_target_message(const std::string& key, const std::string& block, const std::string& param);
 

@@ -1,5 +1,7 @@
 // Parameter overrides after loading: -p files and --set block.param=value (also subsystem parameters
 // instance.param, clock.*, solver.*, log.period, seed), each reported at the override's own file:line:column.
+// An element of a list parameter is set with a selector after its path: block.param[i], block.param[i][j],
+// block.param[i].field; the compiler applies it, where the parameter's declaration is known.
 // The params of an include come here too, with the scope their `$name` values refer to.
 
 #include <filesystem>
@@ -12,32 +14,56 @@ namespace trellis::loading {
 namespace fs = std::filesystem;
 
 void Loader::apply_override(const std::string& key, const ValueSpec& value, const std::string* scope) {
+  // "obstacles.path_motion[0].speed": the parameter, and the element of its value that the override sets.
+  const auto [target, selector] = split_element_selector(key);
+  std::optional<ElementSelector> element;
+  if (!selector.empty()) {
+    std::string why;
+    element = parse_element_selector(selector, why);
+    if (!element) {
+      sink_.error(value.loc, "override of '" + excerpt(key) + "': " + why);
+      return;
+    }
+    if (reference_in(value.node)) {
+      sink_.error(value.loc,
+                  "override of '" + excerpt(key) + "': an element takes a value; '$name' sets a whole parameter");
+      return;
+    }
+  }
   // A subsystem parameter, or a block parameter one of them feeds (which sets that one: the blocks it feeds
   // stay equal).
-  if (params_.count(key) || bindings_.count(key)) {
-    set_param(key, value, scope);
+  if (params_.count(target) || bindings_.count(target)) {
+    if (element) set_param_element(target, *element, value);
+    else set_param(target, value, scope);
     return;
   }
   if (reference_in(value.node) && scope == nullptr) {
     sink_.error(value.loc, "'" + excerpt(value.node.Scalar()) + "' refers to a parameter of a graph file; -p files and --set give values");
     return;
   }
-  if (key == "seed") {
+  const auto dot = target.rfind('.');
+  const std::string block = dot == std::string::npos ? std::string() : target.substr(0, dot);
+  const bool setting = target == "seed" || block == "clock" || block == "solver" || target == "log.period";
+  if (element && setting) {
+    sink_.error(value.loc,
+                "override of '" + excerpt(key) + "': '" + target + "' is a graph setting, which has no elements");
+    return;
+  }
+  if (target == "seed") {
     g_.seed = value;
     return;
   }
-  const auto dot = key.rfind('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) {
+  if (dot == std::string::npos || dot == 0 || dot + 1 == target.size()) {
     std::vector<std::string> top;
     for (const auto& [path, p] : params_) {
       if (path.find_first_of("./") == std::string::npos) top.push_back(path);
     }
     sink_.error(value.loc, "an override names 'block.param', 'subsystem.param' or a parameter of the graph (or "
-                           "clock.*, solver.*, log.period, seed), found '" + key + "'" + did_you_mean(nearest_names(key, top)));
+                           "clock.*, solver.*, log.period, seed), found '" + excerpt(key) + "'" +
+                           did_you_mean(nearest_names(target, top)));
     return;
   }
-  const std::string block = key.substr(0, dot);
-  const std::string param = key.substr(dot + 1);
+  const std::string param = target.substr(dot + 1);
   if (block == "clock" || block == "solver") {
     auto& settings = block == "clock" ? g_.clock : g_.solver;
     static const std::set<std::string> clock_keys = {"base_period", "duration"};
@@ -59,11 +85,21 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value, cons
     return;
   }
   const ValueSpec given{literal(value.node), value.loc};
-  if (const auto ref = reference_in(value.node)) bind(key, *ref, *scope, value.loc);
+  if (param == "sample_time" && element) {
+    sink_.error(value.loc, "override of '" + excerpt(key) + "': a sample time has no elements; override it whole");
+    return;
+  }
+  if (element) {
+    b->element_overrides.push_back({param, *element, given});
+    return;
+  }
+  if (const auto ref = reference_in(value.node)) bind(target, *ref, *scope, value.loc);
   if (param == "sample_time") {  // "--set controller/tracker/pose_in.sample_time=0.02"
     replace_value(b->sample_time, given);
     return;
   }
+  // A whole value replaces what earlier overrides set of its elements.
+  std::erase_if(b->element_overrides, [&](const ElementOverride& e) { return e.param == param; });
   for (auto& [name, v] : b->params) {
     if (name == param) {
       v = given;
@@ -85,7 +121,8 @@ void Loader::apply_override_file(const std::string& path) {
   }
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (key.find('.') == std::string::npos && key != "seed" && !params_.count(key)) {
+    const std::string target = split_element_selector(key).first;
+    if (target.find('.') == std::string::npos && target != "seed" && !params_.count(target)) {
       if (!it->second.IsMap()) {
         sink_.error(loc_of(it->first, path), "'" + key + "' needs a map of parameters, or write '" + key + ".param: value'");
         continue;

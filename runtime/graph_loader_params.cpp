@@ -171,6 +171,7 @@ std::string Loader::root_of(const std::string& key) const {
 
 void Loader::set_param(const std::string& path, const ValueSpec& value, const std::string* scope) {
   const std::string root = root_of(path);
+  params_.at(root).element_overrides.clear();  // a whole value replaces what earlier overrides set of its elements
   if (const auto name = reference_in(value.node)) {
     if (scope == nullptr) {
       sink_.error(value.loc, "'$" + *name + "' refers to a parameter of a graph file; -p files and --set give values");
@@ -180,6 +181,11 @@ void Loader::set_param(const std::string& path, const ValueSpec& value, const st
     return;
   }
   replace_value(params_.at(root).value, ValueSpec{literal(value.node), value.loc});
+}
+
+void Loader::set_param_element(const std::string& path, const ElementSelector& element, const ValueSpec& value) {
+  const std::string root = root_of(path);
+  params_.at(root).element_overrides.push_back({root, element, ValueSpec{literal(value.node), value.loc}});
 }
 
 void Loader::erase_params(const std::string& name) {
@@ -205,6 +211,7 @@ void Loader::resolve_params() {
     if (const auto sub = params_.find(target); sub != params_.end()) {
       sub->second.from = source;
       replace_value(sub->second.value, *p.value);
+      sub->second.element_overrides = p.element_overrides;
       continue;
     }
     const auto [block_name, param] = split_target(target);
@@ -214,11 +221,18 @@ void Loader::resolve_params() {
     for (auto at = bindings_.find(target); at != bindings_.end(); at = bindings_.find(at->second))
       params_.at(at->second).feeds.push_back(target);  // every parameter on the way, for its own kind and range
     if (param == "sample_time") {
+      if (!p.element_overrides.empty())
+        sink_.error(p.element_overrides.front().value.loc, "override of '" + p.element_overrides.front().path() +
+                                                              "': it feeds " + target + ", which has no elements");
       replace_value(b->sample_time, *p.value);
       continue;
     }
     for (auto& [name, v] : b->params) {
       if (name == param) v.node.reset(p.value->node), v.loc = p.value->loc;
+    }
+    for (ElementOverride e : p.element_overrides) {
+      e.param = param;
+      b->element_overrides.push_back(std::move(e));
     }
   }
   for (const auto& [path, p] : params_) {
@@ -253,30 +267,38 @@ void Loader::check_param_declaration(const SubsystemParamSpec& p) {
   }
 }
 
-// The declared range, checked once here (the block parameters' own ranges contain it).
+// The declared range, checked once here (the block parameters' own ranges contain it): the value, and each
+// element an override set.
 void Loader::check_param_range(const SubsystemParamSpec& p) {
   if (!p.range || !p.value) return;
+  if (!check_in_param_range(p, p.path, *p.value)) return;
+  for (const ElementOverride& e : p.element_overrides)
+    if (!check_in_param_range(p, e.path(), e.value)) return;
+}
+
+bool Loader::check_in_param_range(const SubsystemParamSpec& p, const std::string& what, const ValueSpec& value) {
   std::vector<YAML::Node> numbers;
-  if (p.value->node.IsSequence()) {
-    for (const YAML::Node& n : p.value->node) numbers.push_back(n);
+  if (value.node.IsSequence()) {
+    for (const YAML::Node& n : value.node) numbers.push_back(n);
   } else {
-    numbers.push_back(p.value->node);
+    numbers.push_back(value.node);
   }
   for (const YAML::Node& n : numbers) {
     double v = 0;
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      sink_.error(p.value->loc, "parameter '" + p.path + "' has a range, so its value is a number (or a list of "
-                                "numbers); found " + (n.IsScalar() ? "'" + excerpt(n.Scalar()) + "'" : yaml_type_name(n)));
-      return;
+      sink_.error(value.loc, "parameter '" + what + "' has a range, so its value is a number (or a list of "
+                             "numbers); found " + (n.IsScalar() ? "'" + excerpt(n.Scalar()) + "'" : yaml_type_name(n)));
+      return false;
     }
     if (!(v >= p.range->first && v <= p.range->second)) {
-      sink_.error(p.value->loc, "parameter '" + p.path + "' = " + number_text(v) + " is out of its range " +
-                                    range_text(*p.range) + " (it feeds " + joined(p.feeds) + ")");
-      return;
+      sink_.error(value.loc, "parameter '" + what + "' = " + number_text(v) + " is out of its range " +
+                                 range_text(*p.range) + " (it feeds " + joined(p.feeds) + ")");
+      return false;
     }
   }
+  return true;
 }
 
 // For an override of something that does not exist: what the user most likely meant.

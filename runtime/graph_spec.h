@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/diagnostics.h"
@@ -52,6 +53,33 @@ struct PortRef {
 // Parses the text of a port reference; on failure returns nothing and says why in `why`.
 std::optional<PortRef> parse_port_ref(const std::string& text, const SourceLoc& loc, std::string& why);
 
+// One element of a list parameter, as an override names it after the parameter: "[i]" (element or row i),
+// "[i][j]" (column j of row i) or "[i].field" (a named field of row i). Indices are checked when the selector is
+// parsed (0 to kMaxElementIndex) and against the value's size where the parameter's declaration is known (the
+// compiler, runtime/param_element.h). docs/yaml-reference.md, "Overrides".
+struct ElementSelector {
+  int index = 0;
+  int column = -1;    // [i][j]: j; -1 for none
+  std::string field;  // [i].field: the field's name; "" for none
+  std::string str() const;  // "[0]", "[0][2]", "[0].speed"
+};
+
+// Splits an override's key at its element selector: "obstacles.path_motion[0].speed" ->
+// {"obstacles.path_motion", "[0].speed"}; the second is empty when there is none. Names of blocks, parameters
+// and subsystem parameters never hold '[', so the selector starts at the first one.
+std::pair<std::string, std::string> split_element_selector(const std::string& key);
+// Parses "[i]", "[i][j]" or "[i].field"; on failure returns nothing and says why in `why`.
+std::optional<ElementSelector> parse_element_selector(const std::string& text, std::string& why);
+
+// An override of one element of a parameter ("--set obstacles.path_motion[0].speed=0.5"): applied, in the order
+// given, to the parameter's whole value (as written, or its default) when the block is compiled.
+struct ElementOverride {
+  std::string param;  // a block parameter's name; in a SubsystemParamSpec the parameter's path
+  ElementSelector element;
+  ValueSpec value;
+  std::string path() const { return param + element.str(); }  // "path_motion[0].speed"
+};
+
 struct BlockSpec {
   std::string name;  // full name, "controller/lyap" inside a subsystem instance "controller"
   std::string type;
@@ -61,6 +89,9 @@ struct BlockSpec {
   std::optional<ValueSpec> sample_time;
   // Parameter name (or "sample_time") -> the subsystem parameter whose value it takes ("controller.k_jx").
   std::map<std::string, std::string> bound;
+  // Elements of parameters set by overrides, in the order given; a later override of a whole parameter drops
+  // its earlier ones. Those of a bound parameter come from its subsystem parameter.
+  std::vector<ElementOverride> element_overrides;
 };
 
 // A parameter a subsystem file (or the top-level graph) declares for its blocks to refer to as `$name`.
@@ -76,6 +107,8 @@ struct SubsystemParamSpec {
   std::string from;                // the outer parameter it takes its value from (`c: $c` in an include); ""
   SourceLoc loc;                    // the declaration
   std::vector<std::string> feeds;  // what takes its value: "controller/map.k_jx", "controller/tracker.c"
+  // Elements of the value set by overrides, in order, for the block parameters it feeds to apply.
+  std::vector<ElementOverride> element_overrides;
 };
 
 struct WireSpec {

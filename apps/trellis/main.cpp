@@ -22,6 +22,8 @@ void usage(std::FILE* to) {
       "      (DIR defaults to out/<graph name>; an earlier run's files there are removed first). Each file gets its\n"
       "      name only once whole (until then NAME.partial). SIGINT/SIGTERM stop the run at the next tick, keep\n"
       "      the log and write metrics.json with \"status\": \"interrupted\"\n"
+      "      --set and -p reach one element of a list parameter too: BLOCK.PARAM[i], BLOCK.PARAM[i][j],\n"
+      "      BLOCK.PARAM[i].FIELD (quote them in a shell)\n"
       "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
       "  trellis params GRAPH.yaml [--set ...] [-p ...]  every tunable: override path, value, default, unit,\n"
       "                                                 range and where it was set\n"

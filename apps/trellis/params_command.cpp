@@ -48,6 +48,9 @@ std::string range_of(const ParamSpec& p) {
   return "";
 }
 
+// ", [0].speed at --set obstacles.path_motion[0].speed=0.5": an element an override set after the whole value.
+std::string element_set(const ElementOverride& e) { return ", " + e.element.str() + " at " + e.value.loc.str(); }
+
 struct Row {
   std::string path, value, fallback, unit, range, set_at;
 };
@@ -107,6 +110,7 @@ std::vector<Row> subsystem_rows(const GraphSpec& s) {
   std::vector<Row> rows;
   for (const SubsystemParamSpec& p : s.parameters) {
     std::string set_at = p.value ? p.value->loc.str() : "not set";
+    for (const ElementOverride& e : p.element_overrides) set_at += element_set(e);
     if (!p.from.empty()) set_at = "<- " + p.from + " (" + set_at + ")";
     std::string range = p.range ? "[" + number(p.range->first) + ", " + number(p.range->second) + "]" : "";
     rows.push_back({p.path, p.value ? flow(p.value->node) : "-", p.default_value ? flow(p.default_value->node) : "required",
@@ -123,6 +127,8 @@ std::vector<Row> block_rows(const CompiledGraph& g) {
       const ParamSpec& p = b.type->params[i];
       std::string set_at = b.param_given[i] ? b.param_sources[i].loc.str() : "default";
       if (spec != nullptr) {
+        for (const ElementOverride& e : spec->element_overrides)
+          if (e.param == p.name) set_at += element_set(e);
         if (const auto bound = spec->bound.find(p.name); bound != spec->bound.end())
           set_at = "<- " + bound->second + " (" + set_at + ")";
       }

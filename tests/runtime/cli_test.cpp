@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -147,6 +148,28 @@ TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
   // Graph settings.
   EXPECT_NE(row("clock.duration").find("graphs/exp2a.yaml:"), std::string::npos) << row("clock.duration");
   EXPECT_NE(row("solver.rtol").find("1e-06"), std::string::npos) << row("solver.rtol");
+}
+
+TEST(Cli, ParamsShowTheElementsOverridesSet) {
+  const Result r = trellis("params graphs/exp2a.yaml --set 'obstacles.path_motion[0].speed=0.5'");
+  EXPECT_EQ(r.status, 0) << r.output;
+  const auto at = r.output.find("\n  obstacles.path_motion ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::string row = r.output.substr(at + 1, r.output.find('\n', at + 1) - at - 1);
+  EXPECT_NE(row.find("[[0.5, 0.6, 0], [1, 0.6, 38]]"), std::string::npos) << row;  // the value the run uses
+  EXPECT_NE(row.find("graphs/exp2a.yaml:"), std::string::npos) << row;             // the whole value's place
+  EXPECT_NE(row.find(", [0].speed at --set obstacles.path_motion[0].speed=0.5"), std::string::npos) << row;
+}
+
+TEST(Cli, TheResolvedGraphOfARunHoldsTheWholeValueAnElementOverrideChanged) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_element_run";
+  fs::remove_all(dir);
+  const Result r = trellis("run graphs/examples/unicycle_circle.yaml --no-plots --set clock.duration=0.1 "
+                           "--set 'robot.initial_pose[2]=1.5' -o " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  std::ifstream in(dir / "graph.yaml");
+  const std::string resolved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(resolved.find("initial_pose: [0, 0, 1.5]"), std::string::npos) << resolved;
 }
 
 TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {

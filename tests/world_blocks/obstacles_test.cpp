@@ -6,7 +6,9 @@
 
 #include "blocks/world/obstacles/obstacle_motion.h"
 #include "runtime/block_harness.h"
+#include "runtime/compiled_graph.h"
 #include "runtime/diagnostics.h"
+#include "runtime/simulator.h"
 
 namespace trellis {
 namespace {
@@ -152,6 +154,34 @@ TEST(WorldObstacles, ParameterErrorsNameTheField) {
   EXPECT_NE(message("{paths: [[0, 0, 0]], path_motion: [[1, 0.6, 0]]}").find("at least 2"), std::string::npos);
   EXPECT_NE(message("{static: [[0, 0, 1]], windows: [[1, 0, 1]]}").find("slot"), std::string::npos);
   EXPECT_NE(message("{scene: graphs/orchards/missing.yaml}").find("cannot open"), std::string::npos);
+}
+
+// The override a campaign varies: one field of one row of path_motion.
+TEST(WorldObstacles, AnOverrideOfOneFieldOfAPathRowChangesItsMotion) {
+  const char* graph = R"(
+clock: {base_period: 0.5, duration: 5}
+blocks:
+  obstacles:
+    type: world.obstacles
+    params:
+      paths: [{path: 0, x: 0, y: 5}, {path: 0, x: 10, y: 5}, {path: 1, x: 0, y: 0}, {path: 1, x: 10, y: 0}]
+      path_motion: [{speed: 1, r_safe: 0.5, t_start: 0}, {speed: 1, r_safe: 0.5, t_start: 0}]
+      path_names: "Walker, Runner"
+log: {signals: [obstacles.obstacles]}
+)";
+  LoadOptions options;
+  options.sets = {"obstacles.path_motion[0].speed=0.5", "obstacles.path_motion[1][2]=2"};
+  auto g = compile_graph(load_graph_text(graph, "inline.yaml", ".", options));
+  Simulator sim(*g);
+  sim.initialize();
+  for (int i = 0; i < 9; ++i) sim.step();  // the outputs of tick 8, t = 4 s
+  std::string why;
+  auto at = [&](const std::string& ref) {
+    return g->signals[g->resolve_output(*parse_port_ref(ref, {}, why)).first];
+  };
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Walker].x"), 0.5 * 4.0);
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Walker].vx"), 0.5);
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Runner].x"), 1.0 * (4.0 - 2.0));  // starts at t = 2 s now
 }
 
 }  // namespace

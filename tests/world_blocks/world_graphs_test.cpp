@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "tests/world_blocks/world_test_util.h"
@@ -147,6 +149,32 @@ metrics:
   EXPECT_NEAR(min_clearance, 0.05 - 0.6, 1e-3);  // through Obs1's safe circle: negative inside
   EXPECT_NEAR(min_dis2obs, 0.05 * 0.05 - 0.36, 1e-3);  // 'active' unconnected: dis2obs is q
   EXPECT_LT(min_row, -0.49);                     // the footprint straddles each line it crosses
+}
+
+// One field of one row of a scripted operator's timeline, as a campaign varies it, from a -p file.
+TEST(WorldGraphs, AnOverrideOfOneTimelineFieldMovesTheHand) {
+  const char* graph = R"(
+clock: {base_period: 0.5, duration: 10}
+blocks:
+  operator:
+    type: hmi.scripted_operator
+    params:
+      ramp: 0
+      timeline:
+        - {t_start: 1, t_end: 3, pitch: 0.2, roll: 0, grip: 1}
+        - [4, 6, 0.3, 0, 1]
+)";
+  const std::string file = (std::filesystem::temp_directory_path() / "trellis_timeline_field.yaml").string();
+  std::ofstream(file) << "operator:\n  timeline[1].pitch: -0.5\n  timeline[0].t_end: 5\n  timeline[1].t_start: 5\n";
+  LoadOptions options;
+  options.override_files = {file};
+  auto g = compile_graph(load_graph_text(graph, "inline.yaml", ".", options));
+  Simulator sim(*g);
+  sim.initialize();
+  for (int i = 0; i < 9; ++i) sim.step();  // the outputs of tick 8, t = 4 s: the first row, now until 5 s
+  EXPECT_EQ(signal(*g, "operator.hand"), (std::vector<double>{1, 0.2, 1, 0}));
+  for (int i = 0; i < 3; ++i) sim.step();  // t = 5.5 s: the second row, from 5 s, at pitch -0.5
+  EXPECT_EQ(signal(*g, "operator.hand"), (std::vector<double>{1, -0.5, 1, 0}));
 }
 
 }  // namespace
