@@ -156,6 +156,45 @@ TEST(WorldObstacles, ParameterErrorsNameTheField) {
   EXPECT_NE(message("{scene: graphs/orchards/missing.yaml}").find("cannot open"), std::string::npos);
 }
 
+TEST(WorldObstacles, StaticAndMovingRowsTakeTheirNames) {
+  BlockHarness b("world.obstacles", R"({
+    static: [[10, 2.8, 0.6], [20, 0, 0.5], [30, 0, 0.5]], static_names: "Cone, Tree",
+    moving: [[5, 0, 0.35, 0, 0.6, 0]], moving_names: Walker,
+    path_motion: [[0.5, 0.5, 1]], paths: [[0, 0, 5], [0, 4, 5]], capacity: 6})");
+  // A row without a name keeps its kind and index (static2), as does every row when no names are given.
+  EXPECT_EQ(b.declarations().outputs()[0].layout.records,
+            (std::vector<std::string>{"Cone", "Tree", "static2", "Walker", "path0", "slot5"}));
+  BlockHarness scene("world.obstacles", "{scene: graphs/orchards/lido_exp2a.yaml, static: [[0, 0, 0.3]]}");
+  EXPECT_EQ(scene.declarations().outputs()[0].layout.records.back(), "static3");  // after the scene's Obs1..Obs3
+}
+
+TEST(WorldObstacles, RecordNamesMustDifferAcrossThePort) {
+  auto message = [](const std::string& yaml) {
+    try {
+      BlockHarness b("world.obstacles", yaml);
+    } catch (const GraphError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string twice = message("{static: [[0, 0, 1], [1, 1, 1]], static_names: \"A, A\"}");
+  EXPECT_NE(twice.find("parameter 'static_names': two obstacles are named 'A'"), std::string::npos) << twice;
+  const std::string across = message("{static: [[0, 0, 1]], static_names: Walker, moving: [[1, 1, 0, 0, 1, 0]], "
+                                     "moving_names: Walker}");
+  EXPECT_NE(across.find("parameter 'moving_names': two obstacles are named 'Walker'"), std::string::npos) << across;
+  // A generated name counts too: the clash is blamed on the parameter that gave the other one.
+  const std::string generated = message("{static: [[0, 0, 1], [1, 1, 1]], moving: [[1, 1, 0, 0, 1, 0]], "
+                                        "moving_names: static1}");
+  EXPECT_NE(generated.find("parameter 'moving_names': two obstacles are named 'static1'"), std::string::npos)
+      << generated;
+  const std::string slot = message("{static: [[0, 0, 1]], static_names: slot1, capacity: 2}");
+  EXPECT_NE(slot.find("parameter 'static_names': two obstacles are named 'slot1'"), std::string::npos) << slot;
+  const std::string too_many = message("{moving: [[1, 1, 0, 0, 1, 0]], moving_names: \"A, B\"}");
+  EXPECT_NE(too_many.find("parameter 'moving_names': 2 names for 1 moving obstacles"), std::string::npos) << too_many;
+  const std::string bad = message("{static: [[0, 0, 1]], static_names: \"1st\"}");
+  EXPECT_NE(bad.find("parameter 'static_names': '1st' is not a name"), std::string::npos) << bad;
+}
+
 // The override a campaign varies: one field of one row of path_motion.
 TEST(WorldObstacles, AnOverrideOfOneFieldOfAPathRowChangesItsMotion) {
   const char* graph = R"(

@@ -53,29 +53,38 @@ class ObstaclesBlock final : public Block {
       }
       for (const auto& o : scene.obstacles) {
         linear_.push_back({o.x, o.y, 0.0, 0.0, o.safe_radius, 0.0});
-        name_next(o.name, "static", statics_);
+        name_next(o.name, "scene", "static", statics_);
       }
       if (p.boolean("scene_moving")) {
         for (const auto& o : scene.moving_obstacles) {
           linear_.push_back({o.x, o.y, o.vx, o.vy, o.safe_radius, o.t_start});
-          name_next(o.name, "moving", movings_);
+          name_next(o.name, "scene", "moving", movings_);
         }
       }
     }
     const Eigen::MatrixXd& fixed = p.matrix("static");
+    const std::vector<std::string> static_names =
+        names_given(p, "static_names", fixed.rows(), "static obstacles (one row of static each)");
     for (Eigen::Index r = 0; r < fixed.rows(); ++r) {
       require_positive_radius("static", r, fixed(r, 2));
       linear_.push_back({fixed(r, 0), fixed(r, 1), 0.0, 0.0, fixed(r, 2), 0.0});
-      name_next("", "static", statics_);
+      name_next(static_names[static_cast<std::size_t>(r)], "static_names", "static", statics_);
     }
     const Eigen::MatrixXd& moving = p.matrix("moving");
+    const std::vector<std::string> moving_names =
+        names_given(p, "moving_names", moving.rows(), "moving obstacles (one row of moving each)");
     for (Eigen::Index r = 0; r < moving.rows(); ++r) {
       require_positive_radius("moving", r, moving(r, 4));
       linear_.push_back({moving(r, 0), moving(r, 1), moving(r, 2), moving(r, 3), moving(r, 4), moving(r, 5)});
-      name_next("", "moving", movings_);
+      name_next(moving_names[static_cast<std::size_t>(r)], "moving_names", "moving", movings_);
     }
     read_paths(p);
-    name_paths(p);
+    const auto paths = static_cast<Eigen::Index>(paths_.size());
+    const std::vector<std::string> path_names =
+        names_given(p, "path_names", paths, "path obstacles (one row of path_motion each)");
+    int path_index = 0;
+    for (Eigen::Index i = 0; i < paths; ++i)
+      name_next(path_names[static_cast<std::size_t>(i)], "path_names", "path", path_index);
     const int n = static_cast<int>(linear_.size() + paths_.size());
     const auto capacity = p.integer("capacity");
     if (capacity > 0 && capacity < n) {
@@ -87,7 +96,8 @@ class ObstaclesBlock final : public Block {
       throw ParamError("", "no obstacles: give static, moving, paths or a scene with obstacles (or a capacity)");
     }
     read_windows(p);
-    for (int i = static_cast<int>(names_.size()); i < slots_; ++i) names_.push_back("slot" + std::to_string(i));
+    // Empty slots are slot<i>, i their slot index (name_next counts i on).
+    for (int i = static_cast<int>(names_.size()); i < slots_;) name_next("", "", "slot", i);
     obstacles_ = d.output("obstacles", layouts::obstacles(names_),
                           "one record [x (m), y (m), vx (m/s), vy (m/s), r_safe (m)] per slot, named; r_safe = 0: "
                           "absent");
@@ -120,35 +130,38 @@ class ObstaclesBlock final : public Block {
   }
 
  private:
-  // The next slot's name: the scene's, else the kind and its index among the obstacles of that kind.
-  void name_next(const std::string& given, const char* kind, int& index_of_kind) {
+  // The next slot's name: `given` (from the scene or a *_names parameter, `source`), else the kind and its index
+  // among the obstacles of that kind. Record names must differ across the whole port; a clash is blamed on the
+  // parameter that gave one of the two names.
+  void name_next(const std::string& given, const std::string& source, const char* kind, int& index_of_kind) {
     std::string name = given.empty() ? kind + std::to_string(index_of_kind) : given;
     ++index_of_kind;
-    if (std::find(names_.begin(), names_.end(), name) != names_.end())
-      throw ParamError(given.empty() ? "" : "scene", "two obstacles are named '" + name + "'; record names must differ");
+    const auto earlier = std::find(names_.begin(), names_.end(), name);
+    if (earlier != names_.end()) {
+      const std::string& earlier_source = name_sources_[static_cast<std::size_t>(earlier - names_.begin())];
+      throw ParamError(given.empty() ? earlier_source : source,
+                       "two obstacles are named '" + name + "'; record names must differ");
+    }
     names_.push_back(std::move(name));
+    name_sources_.push_back(given.empty() ? std::string() : source);
   }
 
-  void name_paths(const Params& p) {
-    const std::string& text = p.text("path_names");
-    const std::vector<std::string> given = text.empty() ? std::vector<std::string>{} : comma_separated(text);
-    if (given.size() > paths_.size()) {
-      throw ParamError("path_names", std::to_string(given.size()) + " names for " + std::to_string(paths_.size()) +
-                                         " path obstacles (one row of path_motion each)");
+  // The names `param` gives to the `count` obstacles of its kind, "" for each one it leaves unnamed.
+  static std::vector<std::string> names_given(const Params& p, const char* param, Eigen::Index count,
+                                              const char* what) {
+    const std::string& text = p.text(param);
+    std::vector<std::string> names = text.empty() ? std::vector<std::string>{} : comma_separated(text);
+    if (static_cast<Eigen::Index>(names.size()) > count) {
+      throw ParamError(param, std::to_string(names.size()) + " names for " + std::to_string(count) + " " + what);
     }
-    int index = 0;
-    for (std::size_t i = 0; i < paths_.size(); ++i) {
-      const std::string name = i < given.size() ? given[i] : "";
-      if (i < given.size() && (name.empty() || name.find_first_of(" []:.") != std::string::npos ||
-                               std::isdigit(static_cast<unsigned char>(name[0])))) {
-        throw ParamError("path_names", "'" + name + "' is not a name (letters, digits, '_' and '-', not first a digit)");
-      }
-      try {
-        name_next(name, "path", index);
-      } catch (const ParamError& e) {
-        throw ParamError("path_names", e.what());
+    for (const std::string& name : names) {
+      if (name.empty() || name.find_first_of(" []:.") != std::string::npos ||
+          std::isdigit(static_cast<unsigned char>(name[0]))) {
+        throw ParamError(param, "'" + name + "' is not a name (letters, digits, '_' and '-', not first a digit)");
       }
     }
+    names.resize(static_cast<std::size_t>(count));
+    return names;
   }
 
   void read_paths(const Params& p) {
@@ -196,6 +209,7 @@ class ObstaclesBlock final : public Block {
   std::vector<std::vector<laws::TimeWindow>> windows_;
   int slots_ = 0;
   std::vector<std::string> names_;  // one per slot, the records' names
+  std::vector<std::string> name_sources_;  // per slot, the parameter that gave its name ("" for a generated one)
   int statics_ = 0, movings_ = 0;   // obstacles of each kind named so far
   OutputPort obstacles_, count_;
 };
@@ -213,10 +227,13 @@ BlockType obstacles_type() {
           "{slot, t_on, t_off} make a slot present only in [t_on, t_off) (several rows per slot allowed); an absent "
           "or empty slot reads [x, y, 0, 0, 0] (r_safe = 0 is the convention for 'no obstacle here', as a tracker "
           "with a varying count sends it). count is the number of present slots. Each slot is a record named, in "
-          "this order of precedence: by the scene file (its obstacles' `name`), by `path_names` (path obstacles), "
+          "this order of precedence: by the scene file (its obstacles' `name`), by `static_names`, `moving_names` "
+          "and `path_names` (the rows of static, moving and path_motion, in order), "
           "or by its kind and its index among the obstacles of that kind (static0, moving0, path1); empty slots "
-          "are slot<i> with i the slot index. Plots, metrics and logs address them by name: "
-          "obstacles.obstacles[Moving2].x.",
+          "are slot<i> with i the slot index. The index of static<i> and moving<i> counts the scene's obstacles of "
+          "that kind and the named ones too, so naming one row leaves the names of the others as they were. All "
+          "record names must differ (a clash is an error at the parameter that gave one of them). Plots, metrics "
+          "and logs address them by name: obstacles.obstacles[Moving2].x.",
           {param::matrix("static", Eigen::MatrixXd(0, 3), "m", "static obstacles, rows {x, y, r_safe}")
                .columns_named({"x", "y", "r_safe"}),
            param::matrix("moving", Eigen::MatrixXd(0, 6), "m, m, m/s, m/s, m, s",
@@ -231,6 +248,10 @@ BlockType obstacles_type() {
            param::choice("path_end", "stop", {"stop", "loop", "reverse"}, "what path obstacles do at their last waypoint"),
            param::path("scene", "", "scene file whose obstacles (and moving_obstacles) come first"),
            param::boolean("scene_moving", true, "also take the scene's moving_obstacles"),
+           param::text("static_names", "", "names of the rows of static, comma-separated, in row order "
+                                           "(\"Tree1, Tree2\"); unnamed ones (fewer names than rows) are static<i>"),
+           param::text("moving_names", "", "names of the rows of moving, comma-separated, in row order; unnamed "
+                                           "ones are moving<i>"),
            param::text("path_names", "", "names of the path obstacles, comma-separated, in path order "
                                          "(\"Moving1, Moving2\"); unnamed ones are path<i>"),
            param::matrix("windows", Eigen::MatrixXd(0, 3), "-, s, s",
