@@ -6,7 +6,9 @@
 
 #include "blocks/world/obstacles/obstacle_motion.h"
 #include "runtime/block_harness.h"
+#include "runtime/compiled_graph.h"
 #include "runtime/diagnostics.h"
+#include "runtime/simulator.h"
 
 namespace trellis {
 namespace {
@@ -152,6 +154,73 @@ TEST(WorldObstacles, ParameterErrorsNameTheField) {
   EXPECT_NE(message("{paths: [[0, 0, 0]], path_motion: [[1, 0.6, 0]]}").find("at least 2"), std::string::npos);
   EXPECT_NE(message("{static: [[0, 0, 1]], windows: [[1, 0, 1]]}").find("slot"), std::string::npos);
   EXPECT_NE(message("{scene: graphs/orchards/missing.yaml}").find("cannot open"), std::string::npos);
+}
+
+TEST(WorldObstacles, StaticAndMovingRowsTakeTheirNames) {
+  BlockHarness b("world.obstacles", R"({
+    static: [[10, 2.8, 0.6], [20, 0, 0.5], [30, 0, 0.5]], static_names: "Cone, Tree",
+    moving: [[5, 0, 0.35, 0, 0.6, 0]], moving_names: Walker,
+    path_motion: [[0.5, 0.5, 1]], paths: [[0, 0, 5], [0, 4, 5]], capacity: 6})");
+  // A row without a name keeps its kind and index (static2), as does every row when no names are given.
+  EXPECT_EQ(b.declarations().outputs()[0].layout.records,
+            (std::vector<std::string>{"Cone", "Tree", "static2", "Walker", "path0", "slot5"}));
+  BlockHarness scene("world.obstacles", "{scene: graphs/orchards/lido_exp2a.yaml, static: [[0, 0, 0.3]]}");
+  EXPECT_EQ(scene.declarations().outputs()[0].layout.records.back(), "static3");  // after the scene's Obs1..Obs3
+}
+
+TEST(WorldObstacles, RecordNamesMustDifferAcrossThePort) {
+  auto message = [](const std::string& yaml) {
+    try {
+      BlockHarness b("world.obstacles", yaml);
+    } catch (const GraphError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string twice = message("{static: [[0, 0, 1], [1, 1, 1]], static_names: \"A, A\"}");
+  EXPECT_NE(twice.find("parameter 'static_names': two obstacles are named 'A'"), std::string::npos) << twice;
+  const std::string across = message("{static: [[0, 0, 1]], static_names: Walker, moving: [[1, 1, 0, 0, 1, 0]], "
+                                     "moving_names: Walker}");
+  EXPECT_NE(across.find("parameter 'moving_names': two obstacles are named 'Walker'"), std::string::npos) << across;
+  // A generated name counts too: the clash is blamed on the parameter that gave the other one.
+  const std::string generated = message("{static: [[0, 0, 1], [1, 1, 1]], moving: [[1, 1, 0, 0, 1, 0]], "
+                                        "moving_names: static1}");
+  EXPECT_NE(generated.find("parameter 'moving_names': two obstacles are named 'static1'"), std::string::npos)
+      << generated;
+  const std::string slot = message("{static: [[0, 0, 1]], static_names: slot1, capacity: 2}");
+  EXPECT_NE(slot.find("parameter 'static_names': two obstacles are named 'slot1'"), std::string::npos) << slot;
+  const std::string too_many = message("{moving: [[1, 1, 0, 0, 1, 0]], moving_names: \"A, B\"}");
+  EXPECT_NE(too_many.find("parameter 'moving_names': 2 names for 1 moving obstacles"), std::string::npos) << too_many;
+  const std::string bad = message("{static: [[0, 0, 1]], static_names: \"1st\"}");
+  EXPECT_NE(bad.find("parameter 'static_names': '1st' is not a name"), std::string::npos) << bad;
+}
+
+// The override a campaign varies: one field of one row of path_motion.
+TEST(WorldObstacles, AnOverrideOfOneFieldOfAPathRowChangesItsMotion) {
+  const char* graph = R"(
+clock: {base_period: 0.5, duration: 5}
+blocks:
+  obstacles:
+    type: world.obstacles
+    params:
+      paths: [{path: 0, x: 0, y: 5}, {path: 0, x: 10, y: 5}, {path: 1, x: 0, y: 0}, {path: 1, x: 10, y: 0}]
+      path_motion: [{speed: 1, r_safe: 0.5, t_start: 0}, {speed: 1, r_safe: 0.5, t_start: 0}]
+      path_names: "Walker, Runner"
+log: {signals: [obstacles.obstacles]}
+)";
+  LoadOptions options;
+  options.sets = {"obstacles.path_motion[0].speed=0.5", "obstacles.path_motion[1][2]=2"};
+  auto g = compile_graph(load_graph_text(graph, "inline.yaml", ".", options));
+  Simulator sim(*g);
+  sim.initialize();
+  for (int i = 0; i < 9; ++i) sim.step();  // the outputs of tick 8, t = 4 s
+  std::string why;
+  auto at = [&](const std::string& ref) {
+    return g->signals[g->resolve_output(*parse_port_ref(ref, {}, why)).first];
+  };
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Walker].x"), 0.5 * 4.0);
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Walker].vx"), 0.5);
+  EXPECT_DOUBLE_EQ(at("obstacles.obstacles[Runner].x"), 1.0 * (4.0 - 2.0));  // starts at t = 2 s now
 }
 
 }  // namespace
