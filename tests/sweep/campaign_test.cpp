@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -19,7 +20,9 @@ std::string campaign_file(const std::string& name, const std::string& body) {
   const fs::path dir = fs::temp_directory_path() / "trellis_campaign_test";
   fs::create_directories(dir);
   const fs::path file = dir / (name + ".yaml");
-  std::ofstream(file) << "graph: " << fs::absolute("graphs/exp7.yaml").string() << "\nset: {clock.duration: 2}\n" << body;
+  const bool own_sets = body.rfind("set:", 0) == 0;
+  std::ofstream(file) << "graph: " << fs::absolute("graphs/exp7.yaml").string() << "\n"
+                      << (own_sets ? "" : "set: {clock.duration: 2}\n") << body;
   return file.string();
 }
 
@@ -58,10 +61,22 @@ TEST(Campaign, AnUnknownPathIsRefusedAtItsKey) {
 }
 
 TEST(Campaign, AValueOutsideTheParametersRangeIsRefusedAtTheEndThatLeavesIt) {
-  const std::string e = errors_of("range", "vary:\n  controller/tracker/lyap.k_x: {uniform: [-1, 1]}\n");
+  const std::string e = errors_of("range", "vary:\n  controller/tracker/lyap.k_x: {uniform: [-1, 3]}\n");
   EXPECT_NE(e.find("range.yaml:4:3: error: 'controller/tracker/lyap.k_x' = -1 (at the low end of its values)"), std::string::npos) << e;
   const std::string g = errors_of("grid_value", "vary:\n  controller/cbf.turn_side: {grid: [left, middle]}\n");
   EXPECT_NE(g.find("grid_value.yaml:4:3: error: 'controller/cbf.turn_side' = middle"), std::string::npos) << g;
+}
+
+TEST(Campaign, AnElementOfAListIsCheckedAtItsKeyWithoutTheFaultsThatFollow) {
+  const std::string e = errors_of("elements", "set:\n  obstacles.scene: ''\n  obstacles.static: [{x: 10, y: 2.8, r_safe: 0.6}]\n"
+                                              "vary:\n  obstacles.static[0].r_safe: {uniform: [-1, 1]}\n"
+                                              "  operator.timeline[0].t_end: {uniform: [0, 1]}\n");
+  EXPECT_NE(e.find("elements.yaml:6:3: error: 'obstacles.static[0].r_safe' = 0: block 'obstacles' (world.obstacles): "
+                   "parameter 'static': row 0: r_safe = 0.000000 must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("elements.yaml:7:3: error: 'operator.timeline[0].t_end' = 0.5: block 'operator' (hmi.scripted_operator): "
+                   "parameter 'timeline' has 0 rows"), std::string::npos) << e;
+  // Two faults, each said once: not again at the ends of the range, and not the unconnected inputs that follow.
+  EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 2) << e;
 }
 
 TEST(Campaign, ImpossibleDistributionsAreRefused) {

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 extern char** environ;
 
@@ -224,6 +225,33 @@ TEST(Sweep, BadCampaignsStartNoRun) {
   EXPECT_FALSE(fs::exists(dir + "/runs.csv"));
   EXPECT_EQ(trellis(std::string("sweep ") + kCampaign + " --jobs 0").status, 2);
   EXPECT_EQ(trellis(std::string("sweep ") + kCampaign + " --shard 3/3").status, 2);
+}
+
+// The shipped campaigns (graphs/campaigns), small: every run recorded and summarised. Their failure rates are
+// results (docs/campaigns.md), not assertions.
+TEST(Sweep, TheShippedCampaignsRunSmall) {
+  for (const auto& [name, samples, runs] : std::vector<std::tuple<std::string, int, int>>{
+           {"exp7_field_jitter", 4, 4}, {"exp2a_random_operator", 4, 4}, {"exp1_gain_sweep", 1, 48}}) {
+    const std::string dir = fresh_dir("shipped_" + name);
+    const Result r = trellis("sweep graphs/campaigns/" + name + ".yaml -q --samples " + std::to_string(samples) + " -o " + dir);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.output;
+    EXPECT_EQ(lines_of(dir + "/runs.csv").size(), static_cast<std::size_t>(runs) + 1) << name;
+    EXPECT_NE(read(dir + "/summary.json").find("\"runs\": " + std::to_string(runs) + ","), std::string::npos) << name;
+  }
+}
+
+// The jitter campaign moves Exp 7's cones as parameters; at their nominal values the run is exp7's.
+TEST(Sweep, TheMovableConesAtTheirNominalPlacesAreExp7) {
+  const std::string plain = fresh_dir("exp7_plain"), movable = fresh_dir("exp7_movable");
+  ASSERT_EQ(trellis("run graphs/exp7.yaml --no-plots -q --set clock.duration=40 -o " + plain).status, 0);
+  const Result r = trellis("run graphs/exp7.yaml --no-plots -q --set clock.duration=40 -o " + movable +
+                           " --set 'obstacles.scene=\"\"' --set 'obstacles.static_names=Obs1, Obs2, Obs3' --set "
+                           "'obstacles.static=[{x: 10, y: 2.8, r_safe: 0.6}, {x: -1.2, y: 3.8, r_safe: 0.6}, {x: 10, y: 7.7, r_safe: 0.6}]'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read(plain + "/signals.csv"), read(movable + "/signals.csv"));
+  const std::string campaign = read("graphs/campaigns/exp7_field_jitter.yaml");
+  EXPECT_NE(campaign.find("obstacles.static: [{x: 10, y: 2.8, r_safe: 0.6}, {x: -1.2, y: 3.8, r_safe: 0.6}, {x: 10, y: 7.7, r_safe: 0.6}]"),
+            std::string::npos) << "the campaign's cones are no longer the ones this test checks";
 }
 
 #ifdef TRELLIS_MPIRUN

@@ -139,19 +139,28 @@ class Prober {
   std::unique_ptr<CompiledGraph> probe(Probe probe, std::size_t grid_index, bool all) {
     const std::vector<std::string> values = probe_values(c_, probe, grid_index);
     std::vector<std::string> sets = c_.sets;
-    std::map<std::string, std::size_t> varied;
+    std::vector<std::string> assignments;
     for (std::size_t i = 0; i < c_.vary.size(); ++i) {
-      sets.push_back(c_.vary[i].path + "=" + values[i]);
-      varied["--set " + sets.back()] = i;
+      assignments.push_back(c_.vary[i].path + "=" + values[i]);
+      sets.push_back(assignments.back());
     }
     std::unique_ptr<CompiledGraph> graph;
-    for (const Diagnostic& d : try_compile(c_, sets, &graph)) {
-      if (auto v = varied.find(d.where.file); v != varied.end()) {
-        const VariedParam& p = c_.vary[v->second];
-        const std::string where = probe_name(probe);
-        report(p.loc, "'" + p.path + "' = " + values[v->second] + (where.empty() ? "" : " (" + where + ")") + ": " +
-                          d.message);
-      } else if (all) {
+    const std::vector<Diagnostic> diagnostics = try_compile(c_, sets, &graph);
+    // A fault is a varied value's when it is reported at that value's --set, or names it as what changed the
+    // parameter (an element override); the other faults that come with it follow from it (a block that could not
+    // be built leaves its wires unconnected), so they are said only when no varied value is at fault.
+    bool varied_fault = false;
+    for (const Diagnostic& d : diagnostics) {
+      const std::size_t i = varied_at_fault(d, assignments);
+      if (i == assignments.size()) continue;
+      varied_fault = true;
+      if (!faulty_.insert(i).second) continue;  // one message per varied parameter, at its first faulty value
+      const VariedParam& p = c_.vary[i];
+      const std::string where = probe_name(probe);
+      report(p.loc, "'" + p.path + "' = " + values[i] + (where.empty() ? "" : " (" + where + ")") + ": " + d.message);
+    }
+    if (all && !varied_fault) {
+      for (const Diagnostic& d : diagnostics) {
         const auto o = owner_.find(d.where.file);
         report(o != owner_.end() ? o->second : d.where, d.message);
       }
@@ -160,6 +169,17 @@ class Prober {
   }
 
  private:
+  static std::size_t varied_at_fault(const Diagnostic& d, const std::vector<std::string>& assignments) {
+    for (std::size_t i = 0; i < assignments.size(); ++i) {
+      const std::string set = "--set " + assignments[i];
+      if (d.where.file == set || d.message.find("at " + set + ")") != std::string::npos ||
+          d.message.find("at " + set + ",") != std::string::npos) {
+        return i;
+      }
+    }
+    return assignments.size();
+  }
+
   // One message per place and text: the same fault found by several probes is said once.
   void report(const SourceLoc& where, const std::string& message) {
     if (said_.insert(where.str() + message).second) sink_.error(where, message);
@@ -169,6 +189,7 @@ class Prober {
   DiagnosticSink& sink_;
   std::map<std::string, SourceLoc> owner_;
   std::set<std::string> said_;
+  std::set<std::size_t> faulty_;
 };
 
 }  // namespace
