@@ -23,14 +23,18 @@ struct Rate {
   std::int64_t offset_ticks = 0;
 };
 
+// runtime/solver_names.h names the choices in YAML.
 struct SolverSettings {
-  enum class Type { Cvode, Rk4 };
-  enum class Method { Adams, Bdf };
+  enum class Type { Cvode, Erk, Rk4 };
+  enum class Method { Adams, Bdf };  // CVODE's
+  // ARKODE ERKStep's Butcher tables, embedded pairs of orders 3(2), 4(3), 5(4) and 5(4).
+  enum class Table { BogackiShampine, Zonneveld, CashKarp, DormandPrince };
   Type type = Type::Cvode;
   Method method = Method::Adams;
+  Table table = Table::DormandPrince;
   double rtol = 1e-6;
   double atol = 1e-8;
-  double max_step = 0.0;  // 0: no limit beyond the major step
+  double max_step = 0.0;  // 0: no limit beyond the major step (CVODE, ERK)
   int substeps = 1;       // RK4 steps per major step
 };
 

@@ -10,6 +10,7 @@
 #include "runtime/checked_int.h"
 #include "runtime/graph_compiler.h"
 #include "runtime/param_convert.h"
+#include "runtime/solver_names.h"
 #include "runtime/text_util.h"
 #include "runtime/yaml_util.h"
 
@@ -110,18 +111,19 @@ void Compiler::settings() {
       else sink_.error(v->loc, why);
     }
   };
-  if (const ValueSpec* v = get("type")) {
-    const std::string t = v->node.IsScalar() ? v->node.Scalar() : "";
-    if (t == "cvode") s.type = SolverSettings::Type::Cvode;
-    else if (t == "rk4") s.type = SolverSettings::Type::Rk4;
-    else sink_.error(v->loc, "solver.type is one of: cvode, rk4; found '" + excerpt(t) + "'");
-  }
-  if (const ValueSpec* v = get("method")) {
-    const std::string m = v->node.IsScalar() ? v->node.Scalar() : "";
-    if (m == "adams") s.method = SolverSettings::Method::Adams;
-    else if (m == "bdf") s.method = SolverSettings::Method::Bdf;
-    else sink_.error(v->loc, "solver.method is one of: adams (non-stiff), bdf (stiff); found '" + excerpt(m) + "'");
-  }
+  // Each type reads only its own choice (cvode the method, erk the table), so that a graph written for one
+  // solver switches to another with a single --set solver.type=...
+  auto choose = [&](const char* key, auto& choices, auto& into, const std::string& expected) {
+    if (const ValueSpec* v = get(key)) {
+      const std::string name = v->node.IsScalar() ? v->node.Scalar() : "";
+      if (auto choice = choice_named(choices, name)) into = *choice;
+      else sink_.error(v->loc, std::string("solver.") + key + " is one of: " + expected + "; found '" + excerpt(name) +
+                               "'");
+    }
+  };
+  choose("type", kSolverTypes, s.type, names_of(kSolverTypes, ", "));
+  choose("method", kCvodeMethods, s.method, "adams (non-stiff), bdf (stiff)");
+  choose("table", kErkTables, s.table, names_of(kErkTables, ", "));
   real("rtol", s.rtol, Interval::above(0));
   real("atol", s.atol, Interval::above(0));
   real("max_step", s.max_step, Interval::at_least(0));

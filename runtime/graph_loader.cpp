@@ -76,7 +76,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
     if (root["description"]) g_.description = text_of(root["description"], file, "a description");
     if (root["clock"]) parse_settings(root["clock"], file, g_.clock, {"base_period", "duration"}, "clock");
     if (root["solver"])
-      parse_settings(root["solver"], file, g_.solver, {"type", "method", "rtol", "atol", "max_step", "substeps"}, "solver");
+      parse_settings(root["solver"], file, g_.solver, {"type", "method", "table", "rtol", "atol", "max_step", "substeps"}, "solver");
     if (root["seed"]) g_.seed = ValueSpec{root["seed"], loc_of(root["seed"], file)};
   }
   if (root["params"]) parse_params(root["params"], file, prefix);

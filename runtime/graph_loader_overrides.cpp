@@ -41,7 +41,7 @@ void Loader::apply_override(const std::string& key, const ValueSpec& value, cons
   if (block == "clock" || block == "solver") {
     auto& settings = block == "clock" ? g_.clock : g_.solver;
     static const std::set<std::string> clock_keys = {"base_period", "duration"};
-    static const std::set<std::string> solver_keys = {"type", "method", "rtol", "atol", "max_step", "substeps"};
+    static const std::set<std::string> solver_keys = {"type", "method", "table", "rtol", "atol", "max_step", "substeps"};
     if (!(block == "clock" ? clock_keys : solver_keys).count(param)) {
       sink_.error(value.loc, "'" + block + "' has no setting '" + param + "'");
       return;

@@ -133,7 +133,7 @@ struct GraphSpec {
   std::string name;
   std::string description;
   std::map<std::string, ValueSpec> clock;   // base_period, duration
-  std::map<std::string, ValueSpec> solver;  // type, method, rtol, atol, max_step, substeps
+  std::map<std::string, ValueSpec> solver;  // type, method, table, rtol, atol, max_step, substeps
   std::optional<ValueSpec> seed;
   std::optional<ValueSpec> log_period;
   std::vector<BlockSpec> blocks;

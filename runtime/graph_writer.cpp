@@ -1,6 +1,7 @@
 #include "runtime/graph_writer.h"
 
 #include "runtime/param_convert.h"
+#include "runtime/solver_names.h"
 
 namespace trellis {
 namespace {
@@ -45,8 +46,9 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
   clock["duration"] = seconds(g.duration);
   root["clock"] = clock;
   YAML::Node solver(YAML::NodeType::Map);
-  solver["type"] = g.solver.type == SolverSettings::Type::Cvode ? "cvode" : "rk4";
-  solver["method"] = g.solver.method == SolverSettings::Method::Adams ? "adams" : "bdf";
+  solver["type"] = name_of(kSolverTypes, g.solver.type);
+  solver["method"] = name_of(kCvodeMethods, g.solver.method);
+  solver["table"] = name_of(kErkTables, g.solver.table);
   solver["rtol"] = param_to_yaml(g.solver.rtol);
   solver["atol"] = param_to_yaml(g.solver.atol);
   solver["max_step"] = param_to_yaml(g.solver.max_step);

@@ -1,7 +1,7 @@
 #pragma once
 // Integrates the graph's continuous states between two major steps. The scheduler resets it wherever the
-// inputs of the continuous part jump (a discrete output changed), so a multistep method never integrates
-// across a discontinuity.
+// inputs of the continuous part jump (a discrete output changed), so that no method integrates across a
+// discontinuity.
 
 #include <cstdint>
 #include <memory>
@@ -34,7 +34,10 @@ class Integrator {
   virtual const char* name() const = 0;
 };
 
+// CVODE (Adams or BDF, settings.method) with rtol, atol and max_step.
 std::unique_ptr<Integrator> make_cvode_integrator(int n, const SolverSettings& settings, Derivative f);
+// ARKODE's explicit Runge-Kutta stepper ERKStep (Butcher table settings.table) with rtol, atol and max_step.
+std::unique_ptr<Integrator> make_erk_integrator(int n, const SolverSettings& settings, Derivative f);
 // Classic fourth-order Runge-Kutta with `substeps` fixed steps per major step.
 std::unique_ptr<Integrator> make_rk4_integrator(int n, const SolverSettings& settings, Derivative f);
 

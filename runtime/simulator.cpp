@@ -108,11 +108,15 @@ Simulator::Simulator(CompiledGraph& graph) : graph_(graph) {
   for (const auto& [offset, width] : boundary_) boundary_size += width;
   boundary_values_.assign(boundary_size, 0.0);
 
+  first_non_finite_derivative_.assign(graph_.dxc.size(), 0.0);
   if (!graph_.xc.empty()) {
     const Derivative f{this, &Simulator::evaluate_derivative};
-    integrator_ = graph_.solver.type == SolverSettings::Type::Rk4
-                      ? make_rk4_integrator(static_cast<int>(graph_.xc.size()), graph_.solver, f)
-                      : make_cvode_integrator(static_cast<int>(graph_.xc.size()), graph_.solver, f);
+    const int n = static_cast<int>(graph_.xc.size());
+    switch (graph_.solver.type) {
+      case SolverSettings::Type::Cvode: integrator_ = make_cvode_integrator(n, graph_.solver, f); break;
+      case SolverSettings::Type::Erk: integrator_ = make_erk_integrator(n, graph_.solver, f); break;
+      case SolverSettings::Type::Rk4: integrator_ = make_rk4_integrator(n, graph_.solver, f); break;
+    }
   }
 }
 
@@ -156,12 +160,13 @@ bool Simulator::step() {
   if (integrator_) {
     if (inputs_of_continuous_part_changed()) integrator_->reset(t, graph_.xc.data());
     minor_k_ = k_;
+    non_finite_derivative_seen_ = false;
     try {
       integrator_->advance(graph_.time_of(k_ + 1), graph_.xc.data());
     } catch (const std::exception& e) {
       // A block that threw inside a solver evaluation is the real cause; report it rather than the solver.
       if (derivative_failure_) std::rethrow_exception(derivative_failure_);
-      // So is a non-finite input or state, which no step size can integrate; name it for the user.
+      // So is a non-finite input, state or derivative, which no step size can integrate; name it for the user.
       const std::string culprit = non_finite_continuous_values();
       if (culprit.empty()) throw;
       throw std::runtime_error(culprit + " (" + e.what() + ")");
@@ -219,7 +224,8 @@ void Simulator::report_non_finite(std::size_t c, double t) const {
 }
 
 // The first continuous block whose input or state is NaN or infinite, as "input 'robot.u' = [inf, 1] is not
-// finite"; empty when all are finite. Called on a solver failure only.
+// finite", else the first whose derivative was in this interval; empty when all were finite. Called on a solver
+// failure only.
 std::string Simulator::non_finite_continuous_values() const {
   auto finite = [](const double* v, int n) { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
   for (const CompiledBlock& b : graph_.blocks) {
@@ -235,6 +241,16 @@ std::string Simulator::non_finite_continuous_values() const {
       return "the continuous state of '" + b.name + "' = " + listed(graph_.xc.data() + b.xc_offset, b.nxc) +
              " is not finite";
   }
+  if (!non_finite_derivative_seen_) return {};
+  for (const CompiledBlock& b : graph_.blocks) {
+    const double* derivative = first_non_finite_derivative_.data() + b.xc_offset;
+    if (b.nxc > 0 && !finite(derivative, b.nxc)) {
+      char time[32];
+      const auto end = std::to_chars(time, time + sizeof time, first_non_finite_derivative_t_).ptr;
+      return "the derivative of the continuous state of '" + b.name + "' = " + listed(derivative, b.nxc) +
+             " is not finite at t = " + std::string(time, end) + " s";
+    }
+  }
   return {};
 }
 
@@ -247,6 +263,16 @@ bool Simulator::evaluate_derivative(void* self_ptr, double t, const double* x, d
     for (Block* b : self->minor_chain_) b->output(tick);
     for (Block* b : self->state_blocks_) b->derivatives(tick);
     std::memcpy(dxdt, g.dxc.data(), sizeof(double) * g.dxc.size());
+    if (!self->non_finite_derivative_seen_) {
+      constexpr double kMax = std::numeric_limits<double>::max();
+      bool bad = false;
+      for (const double v : g.dxc) bad |= !(std::fabs(v) <= kMax);  // branch-free, as in check_outputs_are_finite
+      if (bad) {
+        self->non_finite_derivative_seen_ = true;
+        self->first_non_finite_derivative_t_ = t;
+        std::copy(g.dxc.begin(), g.dxc.end(), self->first_non_finite_derivative_.begin());
+      }
+    }
     return true;
   } catch (...) {
     self->derivative_failure_ = std::current_exception();

@@ -86,6 +86,11 @@ class Simulator {
   bool terminated_ = false;
   bool boundary_known_ = false;
   std::exception_ptr derivative_failure_;
+  // The derivatives at the first evaluation of the current interval that gave a NaN or infinity, and its time;
+  // named when the solver then fails (a solver may also recover by shrinking its step, and then nothing is said).
+  std::vector<double> first_non_finite_derivative_;
+  double first_non_finite_derivative_t_ = 0.0;
+  bool non_finite_derivative_seen_ = false;
 };
 
 }  // namespace trellis

@@ -10,6 +10,7 @@
 #include "apps/trellis/commands.h"
 #include "runtime/compiled_graph.h"
 #include "runtime/param_convert.h"
+#include "runtime/solver_names.h"
 
 namespace trellis::cli {
 namespace {
@@ -83,21 +84,24 @@ std::vector<Row> settings_rows(const CompiledGraph& g) {
     return Row{std::move(path), given ? flow(given->node) : std::move(effective), std::move(fallback),
                std::move(unit), std::move(range), given ? given->loc.str() : "default"};
   };
-  const bool cvode = g.solver.type == SolverSettings::Type::Cvode;
   const ValueSpec* log_period = s.log_period ? &*s.log_period : nullptr;
   const ValueSpec* seed = s.seed ? &*s.seed : nullptr;
   return {
       row("clock.base_period", setting(s.clock, "base_period"), g.base_period.to_string(), "gcd of the block rates",
           "s", "(0, inf)"),
       row("clock.duration", setting(s.clock, "duration"), g.duration.to_string(), "required", "s", "[0, inf) or forever"),
-      row("solver.type", setting(s.solver, "type"), cvode ? "cvode" : "rk4", "cvode", "", "cvode|rk4"),
-      row("solver.method", setting(s.solver, "method"), g.solver.method == SolverSettings::Method::Adams ? "adams" : "bdf",
-          "adams", "", "adams|bdf"),
+      row("solver.type", setting(s.solver, "type"), name_of(kSolverTypes, g.solver.type), "cvode", "",
+          names_of(kSolverTypes, "|")),
+      row("solver.method", setting(s.solver, "method"), name_of(kCvodeMethods, g.solver.method), "adams", "",
+          names_of(kCvodeMethods, "|") + " (cvode)"),
+      row("solver.table", setting(s.solver, "table"), name_of(kErkTables, g.solver.table),
+          name_of(kErkTables, SolverSettings{}.table), "", names_of(kErkTables, "|") + " (erk)"),
       row("solver.rtol", setting(s.solver, "rtol"), number(g.solver.rtol), "1e-06", "", "(0, inf)"),
       row("solver.atol", setting(s.solver, "atol"), number(g.solver.atol), "1e-08", "", "(0, inf)"),
       row("solver.max_step", setting(s.solver, "max_step"), number(g.solver.max_step), "0 (no limit)", "s",
           "[0, inf)"),
-      row("solver.substeps", setting(s.solver, "substeps"), std::to_string(g.solver.substeps), "1", "", "[1, 100000]"),
+      row("solver.substeps", setting(s.solver, "substeps"), std::to_string(g.solver.substeps), "1", "",
+          "[1, 100000] (rk4)"),
       row("seed", seed, std::to_string(g.seed), "1", "", "[0, inf)"),
       row("log.period", log_period, "every base tick", "every base tick", "s", "a multiple of the base period"),
   };

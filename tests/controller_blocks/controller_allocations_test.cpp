@@ -31,10 +31,11 @@ long allocations_in(const std::string& solver) {
   return allocations;
 }
 
-// CVODE Adams (the example's solver) and RK4. (CVODE BDF allocates 3 times per solver reset inside the runtime's
-// integrator, whatever the blocks: reported, not a block matter.)
+// CVODE Adams (the example's solver), ERK and RK4. (CVODE BDF allocates 3 times per solver reset inside the
+// runtime's integrator, whatever the blocks: reported, not a block matter.)
 TEST(ControllerAllocations, TheSharedControlExampleRunsWithoutAllocating) {
   EXPECT_EQ(allocations_in("solver.method=adams"), 0);
+  EXPECT_EQ(allocations_in("solver.type=erk"), 0);
   EXPECT_EQ(allocations_in("solver.type=rk4"), 0);
 }
 

@@ -265,8 +265,8 @@ TEST(ControllerGraphs, OperatorRollForcesTheAvoidanceToTheSideTheCbfWouldNotChoo
 }
 
 // The stick model under the solver settings docs/paper.md recommends: a firm hand pushes both axes against
-// a full-deflection target into the end stops and lets go. CVODE (Adams, BDF) and RK4 at 2 ms agree and the
-// deflection stays at the stops.
+// a full-deflection target into the end stops and lets go. CVODE (Adams, BDF), ERK and RK4 at 2 ms agree and
+// the deflection stays at the stops.
 TEST(ControllerGraphs, StickModelAgreesAcrossTheRecommendedSolverSettings) {
   const char* graph = R"(
 clock: {base_period: 0.01, duration: 3}
@@ -299,7 +299,7 @@ wires:
   };
   const Run bdf = simulate({"solver.method=bdf", "solver.rtol=1e-9", "solver.atol=1e-11"});
   for (const auto& sets : std::vector<std::vector<std::string>>{
-           {"solver.method=adams"}, {"solver.method=bdf"}, {"solver.type=rk4", "solver.substeps=5"}}) {
+           {"solver.method=adams"}, {"solver.method=bdf"}, {"solver.type=erk"}, {"solver.type=rk4", "solver.substeps=5"}}) {
     const Run r = simulate(sets);
     double diff = 0.0;
     for (std::size_t i = 0; i < r.pitch.size(); ++i)

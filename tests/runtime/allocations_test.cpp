@@ -94,7 +94,8 @@ TEST_P(Allocations, TenThousandTicksOfATwentyBlockGraphAllocateNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EverySolver, Allocations,
-                         ::testing::Values("solver.method=adams", "solver.method=bdf", "solver.type=rk4"));
+                         ::testing::Values("solver.method=adams", "solver.method=bdf", "solver.type=erk",
+                                           "solver.type=rk4"));
 
 void* volatile kept = nullptr;  // volatile, so that the compiler cannot elide the allocations below
 

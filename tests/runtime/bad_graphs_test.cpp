@@ -125,6 +125,23 @@ TEST(BadGraph, OutOfRangeNamesTheFieldAndItsRange) {
   }
 }
 
+TEST(BadGraph, UnknownSolverChoicesListTheValidOnes) {
+  try {
+    compile_graph(load_graph_text("clock: {base_period: 0.01, duration: 1}\n"
+                                  "solver: {type: ode45, table: verner}\n"
+                                  "blocks:\n  c: {type: sources.clock}\n",
+                                  "inline.yaml", "."));
+    FAIL();
+  } catch (const GraphError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 2u);
+    EXPECT_EQ(e.diagnostics()[0].where.str(), "inline.yaml:2:16");
+    EXPECT_EQ(e.diagnostics()[0].message, "solver.type is one of: cvode, erk, rk4; found 'ode45'");
+    EXPECT_EQ(e.diagnostics()[1].where.str(), "inline.yaml:2:30");
+    EXPECT_EQ(e.diagnostics()[1].message,
+              "solver.table is one of: bogacki_shampine, zonneveld, cash_karp, dormand_prince; found 'verner'");
+  }
+}
+
 TEST(BadGraph, UnreadableFileIsReportedWithItsPath) {
   try {
     load_graph("tests/runtime/bad_graphs/does_not_exist.yaml");

@@ -147,6 +147,8 @@ TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
   // Graph settings.
   EXPECT_NE(row("clock.duration").find("graphs/exp2a.yaml:"), std::string::npos) << row("clock.duration");
   EXPECT_NE(row("solver.rtol").find("1e-06"), std::string::npos) << row("solver.rtol");
+  EXPECT_NE(row("solver.type").find("cvode|erk|rk4"), std::string::npos) << row("solver.type");
+  EXPECT_NE(row("solver.table").find("dormand_prince"), std::string::npos) << row("solver.table");
 }
 
 TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {

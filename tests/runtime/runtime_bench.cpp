@@ -1,7 +1,7 @@
 // Runtime overhead benchmark (not a test): ns per tick of
 //   1. a chain of 100 scalar gain blocks, against the same chain as one plain C++ loop (the floor);
-//   2. the unicycle plant under CVODE (Adams), with a command that is constant and one that changes every tick
-//      (the closed-loop case: the solver restarts every tick), and under RK4.
+//   2. the unicycle plant under CVODE (Adams) and ARKODE's ERKStep, each with a command that is constant and one
+//      that changes every tick (the closed-loop case: the solver restarts every tick), and under RK4.
 // Usage: runtime_bench [ticks]
 
 #include <algorithm>
@@ -91,11 +91,14 @@ wires:
   - turn.y -> command.u2
   - command.y -> robot.u
 )";
-  std::string changing_rk4 = changing;
-  changing_rk4.replace(changing_rk4.find("type: cvode"), 11, "type: rk4");
+  auto with_solver = [](std::string yaml, const std::string& type) {
+    return yaml.replace(yaml.find("type: cvode"), 11, "type: " + type);
+  };
   const double plant_constant = simulate(plant, ticks);
   const double plant_changing = simulate(changing, ticks);
-  const double plant_rk4 = simulate(changing_rk4, ticks);
+  const double plant_erk_constant = simulate(with_solver(plant, "erk"), ticks);
+  const double plant_erk_changing = simulate(with_solver(changing, "erk"), ticks);
+  const double plant_rk4 = simulate(with_solver(changing, "rk4"), ticks);
 
   std::printf("ticks per measurement: %ld (median of 5)\n", ticks);
   std::printf("chain of 100 gains, runtime:     %8.1f ns/tick\n", runtime_chain);
@@ -104,6 +107,8 @@ wires:
               (runtime_chain - plain_chain) / 100.0);
   std::printf("unicycle, CVODE, constant input: %8.1f ns/tick\n", plant_constant);
   std::printf("unicycle, CVODE, input changes every tick (restart each tick): %8.1f ns/tick\n", plant_changing);
+  std::printf("unicycle, ERK, constant input:   %8.1f ns/tick\n", plant_erk_constant);
+  std::printf("unicycle, ERK, input changes every tick (reset each tick):     %8.1f ns/tick\n", plant_erk_changing);
   std::printf("unicycle, RK4, input changes every tick:  %8.1f ns/tick\n", plant_rk4);
   return sink == 12345.0;  // keeps the plain loop from being optimised away
 }

@@ -26,7 +26,7 @@ class IntegratorBlock final : public Block {
 
 BlockType integrator_type() {
   return {"math.integrator", "Continuous integrator: y(t) = x0 + integral of u.",
-          "Its width is the length of x0. Integrated by the graph's solver (CVODE or RK4).",
+          "Its width is the length of x0. Integrated by the graph's solver (solver.type: cvode, erk or rk4).",
           {param::vector("x0", {0.0}, "", "initial value").at_least_size(1)}, factory_of<IntegratorBlock>()};
 }
 
