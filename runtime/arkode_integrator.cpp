@@ -8,9 +8,9 @@
 // step, not an interpolation. CVODE interpolates at no cost and to its method's order; ERKStep's Hermite
 // interpolant is of lower order, and since a reset keeps the step size, most steps after one would overshoot
 // the next major step, where the interpolated state would become the next reset's initial value. Where the
-// inputs change every tick or two (every closed loop in graphs/) the stop time costs 2 % more evaluations and
-// lands 10 to 1000 times closer to a tight-tolerance reference; where they stay constant it costs at least one
-// step per major step (docs/performance.md, "Choosing a solver").
+// inputs change every tick or two (every closed loop in graphs/) the stop time costs no more evaluations and
+// lands 1.6 to 140 times closer to a tight-tolerance reference; where they stay constant it costs at least one
+// step per major step (docs/performance.md, "Choosing a solver", "ERK's settings").
 
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
@@ -28,9 +28,9 @@ namespace {
 
 // The tables offered are those ERKStep 6.4 runs correctly. It takes any table whose last stage sits at the end
 // of the step (c[s-1] = 1) to be first-same-as-last and reuses that stage's derivative as the next step's first
-// one; for tables that are not FSAL this is wrong (fixed in SUNDIALS 6.7). That rules out Heun-Euler, Verner
-// 6(5), Fehlberg 8(7) and the ARK pairs' explicit halves; Bogacki-Shampine and Dormand-Prince really are FSAL,
-// and Zonneveld's and Cash-Karp's last stages lie inside the step.
+// one; for tables that are not FSAL this is wrong (fixed in SUNDIALS 6.7). That rules out Heun-Euler,
+// Sayfy-Aburub, Verner 6(5), Fehlberg 8(7) and the ARK pairs' explicit tables; Bogacki-Shampine and
+// Dormand-Prince really are FSAL, and Zonneveld's and Cash-Karp's last stages lie inside the step.
 ARKODE_ERKTableID table_id(SolverSettings::Table table) {
   switch (table) {
     case SolverSettings::Table::BogackiShampine: return ARKODE_BOGACKI_SHAMPINE_4_2_3;

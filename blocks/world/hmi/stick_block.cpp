@@ -92,8 +92,8 @@ BlockType stick_type() {
           "end stops beyond |q| = 1, b = 2 zeta sqrt(k), g = grip in [0, 1]; output clamp(q, -1, 1) (docs/paper.md "
           "D13; Table IV stiffness 1000 read as 1/s^2). Continuous, 4 states, integrated by the graph's solver. A "
           "firm grip makes the axis stiff (about 145 rad/s; the end stops 316 rad/s): use CVODE (adams or bdf, "
-          "the default tolerances) or RK4 with a step of at most 2 ms (solver.substeps >= 5 at a 0.01 s base "
-          "period); docs/paper.md, Blocks. A non-finite target centres the stick; a non-finite hand lets go.",
+          "the default tolerances), erk, or RK4 with a step of at most 2 ms (solver.substeps >= 5 at a 0.01 s "
+          "base period); docs/paper.md, Blocks. A non-finite target centres the stick; a non-finite hand lets go.",
           std::move(params), factory_of<StickBlock>()};
 }
 
