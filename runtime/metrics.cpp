@@ -7,30 +7,10 @@
 #include <stdexcept>
 
 #include "runtime/output_file.h"
+#include "runtime/text_util.h"
 
 namespace trellis {
 namespace {
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char hex[8];
-          std::snprintf(hex, sizeof hex, "\\u%04x", c);
-          out += hex;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -61,10 +41,10 @@ std::string MetricsReport::to_json() const {
   std::string out = "{\n";
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const auto& [name, value] = entries_[i];
-    out += "  " + json_string(name) + ": ";
+    out += "  " + json_quoted(name) + ": ";
     if (const auto* d = std::get_if<double>(&value)) out += json_number(*d);
     else if (const auto* n = std::get_if<std::int64_t>(&value)) out += std::to_string(*n);
-    else out += json_string(std::get<std::string>(value));
+    else out += json_quoted(std::get<std::string>(value));
     out += i + 1 < entries_.size() ? ",\n" : "\n";
   }
   return out + "}\n";

@@ -18,4 +18,7 @@ std::vector<std::string> closest_matches(std::string_view name, const std::vecto
 // message never echoes a long line of a file that was not meant as a graph.
 std::string excerpt(std::string_view text, std::size_t at_most = 60);
 
+// `s` as a JSON string: quoted, with quotes, backslashes and control characters escaped.
+std::string json_quoted(const std::string& s);
+
 }  // namespace trellis

@@ -28,6 +28,7 @@
 #include "runtime/input_file.h"
 #include "runtime/output_file.h"
 #include "runtime/run.h"
+#include "runtime/text_util.h"
 
 namespace trellis::cli {
 namespace {
@@ -78,7 +79,7 @@ std::int64_t shard_size(std::int64_t n, int index, int count) { return index < n
 
 // campaign.json: which campaign (by fingerprint) and which shard a folder holds.
 std::string campaign_json(const Campaign& c, int index, int count) {
-  return "{\n  \"campaign\": \"" + c.name + "\",\n  \"fingerprint\": \"" + hex(c.fingerprint) + "\",\n  \"runs\": " +
+  return "{\n  \"campaign\": " + json_quoted(c.name) + ",\n  \"fingerprint\": \"" + hex(c.fingerprint) + "\",\n  \"runs\": " +
          std::to_string(c.run_count()) + ",\n  \"shard\": \"" + std::to_string(index) + "/" + std::to_string(count) + "\"\n}\n";
 }
 

@@ -9,24 +9,10 @@
 #include "apps/trellis/sweep/run_table.h"
 #include "apps/trellis/sweep/sampling.h"
 #include "runtime/percentile.h"
+#include "runtime/text_util.h"
 
 namespace trellis::sweep {
 namespace {
-
-std::string json_text(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\u%04x", ch);
-      out += hex;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
 
 std::string json_number(double v) { return std::isfinite(v) ? number_text(v) : "null"; }
 
@@ -97,19 +83,19 @@ CampaignSummary summarize(const Campaign& c, const std::string& table, std::int6
     if (any) ++s.predicate_failures;
   });
 
-  std::string j = "{\n  \"campaign\": " + json_text(c.name) + ",\n  \"graph\": " + json_text(c.graph) +
+  std::string j = "{\n  \"campaign\": " + json_quoted(c.name) + ",\n  \"graph\": " + json_quoted(c.graph) +
                   ",\n  \"seed\": " + std::to_string(c.seed) + ",\n  \"runs_expected\": " + std::to_string(runs_expected) +
                   ",\n  \"runs\": " + std::to_string(s.runs) + ",\n  \"completed\": " + std::to_string(s.completed) +
                   ",\n  \"failed\": " + std::to_string(s.failed) + ",\n  \"metrics\": {";
   for (std::size_t m = 0; m < c.metrics.size(); ++m) {
     std::vector<double> values;
     for (const auto& [k, v] : numeric_column(table, c, c.metrics[m])) values.push_back(v);
-    j += std::string(m ? "," : "") + "\n    " + json_text(c.metrics[m]) + ": " + metric_statistics(std::move(values));
+    j += std::string(m ? "," : "") + "\n    " + json_quoted(c.metrics[m]) + ": " + metric_statistics(std::move(values));
   }
   j += "\n  },\n  \"predicates\": [";
   for (std::size_t p = 0; p < c.pass.size(); ++p) {
     const PredicateCount& n = counts[p];
-    j += std::string(p ? "," : "") + "\n    {\"predicate\": " + json_text(c.pass[p].text) +
+    j += std::string(p ? "," : "") + "\n    {\"predicate\": " + json_quoted(c.pass[p].text) +
          ", \"evaluated\": " + std::to_string(n.evaluated) + ", \"failures\": " + std::to_string(n.failures) +
          ", \"rate\": " + (n.evaluated ? json_number(static_cast<double>(n.failures) / static_cast<double>(n.evaluated)) : "null") +
          ", \"ci95\": " + interval_json(n.failures, n.evaluated) +
@@ -121,7 +107,7 @@ CampaignSummary summarize(const Campaign& c, const std::string& table, std::int6
        ", \"ci95\": " + interval_json(s.predicate_failures, s.completed) + "},\n  \"errors\": [";
   std::size_t e = 0;
   for (const auto& [text, n] : errors)
-    j += std::string(e++ ? "," : "") + "\n    {\"error\": " + json_text(text) + ", \"runs\": " + std::to_string(n) + "}";
+    j += std::string(e++ ? "," : "") + "\n    {\"error\": " + json_quoted(text) + ", \"runs\": " + std::to_string(n) + "}";
   j += "\n  ],\n  \"first_failed_runs\": [";
   for (std::size_t i = 0; i < first_failures.size(); ++i)
     j += std::string(i ? ", " : "") + std::to_string(first_failures[i].first);
@@ -136,11 +122,11 @@ CampaignSummary summarize(const Campaign& c, const std::string& table, std::int6
     });
     values.resize(std::min(values.size(), static_cast<std::size_t>(c.worst_count)));
     s.worst.push_back({c.worst[w].metric, values});
-    j += std::string(w ? "," : "") + "\n    {\"metric\": " + json_text(c.worst[w].metric) + ", \"order\": \"" +
+    j += std::string(w ? "," : "") + "\n    {\"metric\": " + json_quoted(c.worst[w].metric) + ", \"order\": \"" +
          (lowest ? "lowest" : "highest") + "\", \"runs\": [";
     for (std::size_t i = 0; i < values.size(); ++i) {
       j += std::string(i ? "," : "") + "\n      {\"run\": " + std::to_string(values[i].first) + ", \"value\": " +
-           json_number(values[i].second) + ", \"command\": " + json_text(reproduce_command(c, values[i].first)) + "}";
+           json_number(values[i].second) + ", \"command\": " + json_quoted(reproduce_command(c, values[i].first)) + "}";
     }
     j += "\n    ]}";
   }
