@@ -1,6 +1,7 @@
 // Campaign files are checked like graphs: every problem before any run, at its file:line:column.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -17,7 +18,7 @@ using trellis::sweep::load_campaign;
 
 // Writes a campaign file (the base graph is exp7, shortened) and returns its path.
 std::string campaign_file(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "trellis_campaign_test";
+  const fs::path dir = fs::temp_directory_path() / ("trellis_campaign_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path file = dir / (name + ".yaml");
   const bool own_sets = body.rfind("set:", 0) == 0;

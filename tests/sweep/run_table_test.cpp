@@ -2,6 +2,7 @@
 // sorts and merges by run index; the summary's interval is Wilson's.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -45,7 +46,7 @@ std::string read(const std::string& path) {
 }
 
 std::string fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("trellis_run_table_" + name + ".csv");
+  const fs::path p = fs::temp_directory_path() / ("trellis_run_table_" + std::to_string(::getpid()) + "_" + name + ".csv");
   fs::remove(p);
   return p.string();
 }

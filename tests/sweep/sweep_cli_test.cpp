@@ -42,9 +42,23 @@ Result shell(const std::string& command) {
 
 Result trellis(const std::string& arguments) { return shell(std::string(TRELLIS_CLI) + " " + arguments); }
 
+// Every folder of this process under one root of its own (removed at the end), so that test processes running
+// side by side, from one build or two, never share a folder.
+const fs::path& test_root() {
+  static const fs::path root = fs::temp_directory_path() / ("trellis_sweep_test_" + std::to_string(::getpid()));
+  return root;
+}
+
+class RemoveTestRoot : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(test_root()); }
+};
+const auto* const remove_test_root = ::testing::AddGlobalTestEnvironment(new RemoveTestRoot);
+
 std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("trellis_sweep_" + name);
+  const fs::path d = test_root() / name;
   fs::remove_all(d);
+  fs::create_directories(d.parent_path());
   return d.string();
 }
 
