@@ -50,6 +50,7 @@ void BlockBinding::size_ports(Block& b, int inputs, int outputs) {
   b.io_.in.assign(inputs, nullptr);
   b.io_.in_width.assign(inputs, 0);
   b.io_.in_connected.assign(inputs, false);
+  b.io_.in_layout.assign(inputs, SignalLayout{});
   b.io_.out.assign(outputs, nullptr);
   b.io_.out_width.assign(outputs, 0);
 }
@@ -58,6 +59,10 @@ void BlockBinding::bind_input(Block& b, int index, const double* data, int width
   b.io_.in[index] = data;
   b.io_.in_width[index] = width;
   b.io_.in_connected[index] = connected;
+}
+
+void BlockBinding::bind_input_layout(Block& b, int index, SignalLayout layout) {
+  b.io_.in_layout[index] = std::move(layout);
 }
 
 void BlockBinding::bind_output(Block& b, int index, double* data, int width) {

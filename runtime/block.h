@@ -167,6 +167,10 @@ class Block {
   }
 
   int width(InputPort p) const { return io_.in_width[p.index]; }
+  // The layout the input's wire carries, with the producer's record names (world.obstacles' Obs1, Moving2), once
+  // the graph is compiled: for check() and initialize(), e.g. to find a record by name. Unstructured when the
+  // input is unconnected or its producer declares no layout.
+  const SignalLayout& layout(InputPort p) const { return io_.in_layout[p.index]; }
   int width(OutputPort p) const { return io_.out_width[p.index]; }
   bool connected(InputPort p) const { return io_.in_connected[p.index]; }
 
@@ -186,6 +190,7 @@ class Block {
     std::vector<const double*> in;
     std::vector<int> in_width;
     std::vector<bool> in_connected;
+    std::vector<SignalLayout> in_layout;
     std::vector<double*> out;
     std::vector<int> out_width;
     double* xc = nullptr;
@@ -204,6 +209,7 @@ class Block {
 class BlockBinding {
  public:
   static void bind_input(Block& b, int index, const double* data, int width, bool connected);
+  static void bind_input_layout(Block& b, int index, SignalLayout layout);
   static void bind_output(Block& b, int index, double* data, int width);
   static void bind_states(Block& b, double* xc, double* dxc, int nxc, double* xd, int nxd);
   static void bind_timing(Block& b, double period, std::uint64_t seed);

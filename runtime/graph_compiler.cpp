@@ -391,6 +391,7 @@ void Compiler::bind() {
       const bool connected = b.in_writer[i] >= 0;
       const double* data = connected ? g_->signals.data() + b.in_offset[i] : g_->zeros.data();
       BlockBinding::bind_input(block, static_cast<int>(i), data, b.in_width[i], connected);
+      if (connected) BlockBinding::bind_input_layout(block, static_cast<int>(i), b.in_layout[i]);
     }
     for (std::size_t o = 0; o < b.out_width.size(); ++o)
       BlockBinding::bind_output(block, static_cast<int>(o), g_->signals.data() + b.out_offset[o], b.out_width[o]);

@@ -38,8 +38,22 @@ const char* to_string(ParamKind kind) {
     case ParamKind::Vector: return "vector";
     case ParamKind::Matrix: return "matrix";
     case ParamKind::Path: return "path";
+    case ParamKind::Table: return "table";
   }
   return "?";
+}
+
+int TableRows::column(std::string_view field) const {
+  const auto it = std::find(fields.begin(), fields.end(), field);
+  return it == fields.end() ? -1 : static_cast<int>(it - fields.begin());
+}
+
+double TableRows::number(std::size_t row, std::string_view field) const {
+  return std::get<double>(rows.at(row).at(static_cast<std::size_t>(column(field))));
+}
+
+const std::string& TableRows::text(std::size_t row, std::string_view field) const {
+  return std::get<std::string>(rows.at(row).at(static_cast<std::size_t>(column(field))));
 }
 
 bool Interval::unbounded() const { return std::isinf(lo) && lo < 0 && std::isinf(hi) && hi > 0; }
@@ -83,6 +97,17 @@ std::string ParamSpec::describe_expected() const {
       }
       return text + range_text + unit_text;
     }
+    case ParamKind::Table: {
+      std::string text = "a list of ";
+      if (length >= 0) text += std::to_string(length) + " ";
+      else if (min_length > 0) text += "at least " + std::to_string(min_length) + " ";
+      text += "rows, maps of the fields";
+      for (std::size_t i = 0; i < fields.size(); ++i) {
+        text += (i ? ", " : " ") + fields[i].name;
+        if (fields[i].is_required()) text += " (required)";
+      }
+      return text;
+    }
   }
   return "?";
 }
@@ -109,6 +134,19 @@ std::string flow_text(const ParamValue& value) {
       }
       text += shown_rows < rows ? ", ...]" : "]";
       if (!whole) text += " (" + std::to_string(rows) + " x " + std::to_string(cols) + ")";
+      return text;
+    }
+    // "[{do: pass, obstacle: Obs2}, ...] (3 rows)": the first row whole, then the count.
+    std::string operator()(const TableRows& t) const {
+      if (t.rows.empty()) return "[]";
+      std::string text = "[{";
+      for (std::size_t j = 0; j < t.fields.size(); ++j) {
+        const TableCell& c = t.rows[0][j];
+        text += (j ? ", " : "") + t.fields[j] + ": " +
+                (std::holds_alternative<double>(c) ? number(std::get<double>(c)) : (*this)(std::get<std::string>(c)));
+      }
+      text += t.rows.size() > 1 ? "}, ...]" : "}]";
+      if (t.rows.size() > 1) text += " (" + std::to_string(t.rows.size()) + " rows)";
       return text;
     }
   };
@@ -167,6 +205,22 @@ ParamSpec matrix(std::string name, Eigen::MatrixXd fallback, std::string unit, s
 ParamSpec path(std::string name, std::string fallback, std::string doc) {
   return make(std::move(name), ParamKind::Path, std::move(fallback), "", std::move(doc));
 }
+ParamSpec table(std::string name, std::vector<ParamSpec> fields, std::string doc) {
+  TableRows empty;
+  for (const ParamSpec& f : fields) {
+    const bool cell_kind = f.kind == ParamKind::Real || f.kind == ParamKind::Integer || f.kind == ParamKind::Text ||
+                           f.kind == ParamKind::Choice;
+    if (!cell_kind)
+      throw std::invalid_argument("table '" + name + "': field '" + f.name + "' is a " + to_string(f.kind) +
+                                  "; a table's fields are real, integer, text or choice");
+    if (empty.column(f.name) >= 0)
+      throw std::invalid_argument("table '" + name + "': two fields named '" + f.name + "'");
+    empty.fields.push_back(f.name);
+  }
+  ParamSpec s = make(std::move(name), ParamKind::Table, std::move(empty), "", std::move(doc));
+  s.fields = std::move(fields);
+  return s;
+}
 }  // namespace param
 
 Params::Params(const std::vector<ParamSpec>* specs, std::vector<ParamValue> values)
@@ -201,6 +255,9 @@ const std::vector<double>& Params::vector(std::string_view name) const {
 }
 const Eigen::MatrixXd& Params::matrix(std::string_view name) const {
   return std::get<Eigen::MatrixXd>(find(name, ParamKind::Matrix));
+}
+const TableRows& Params::table(std::string_view name) const {
+  return std::get<TableRows>(find(name, ParamKind::Table));
 }
 
 }  // namespace trellis

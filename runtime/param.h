@@ -20,7 +20,7 @@
 
 namespace trellis {
 
-enum class ParamKind { Real, Integer, Boolean, Text, Choice, Vector, Matrix, Path };
+enum class ParamKind { Real, Integer, Boolean, Text, Choice, Vector, Matrix, Path, Table };
 const char* to_string(ParamKind kind);
 
 // A numeric interval, possibly open or unbounded at either end. Values are finite wherever a parameter is
@@ -47,8 +47,26 @@ struct Interval {
   std::string str() const;  // "(0, inf)", "[0, 1]", "any finite value"
 };
 
+// One entry of a table row: a number (Real and Integer fields) or a text (Text and Choice fields).
+using TableCell = std::variant<double, std::string>;
+
+// A table parameter: rows of named fields of their own kinds, e.g. an operator's intents
+// {do: pass, obstacle: Obs2, side: right, margin: 0.1}. Every row has every field (the declaration's defaults
+// fill the ones a row leaves out), in the declaration's order.
+struct TableRows {
+  std::vector<std::string> fields;
+  std::vector<std::vector<TableCell>> rows;
+
+  // The field's column, or -1.
+  int column(std::string_view field) const;
+  double number(std::size_t row, std::string_view field) const;       // @pre a Real or Integer field
+  const std::string& text(std::size_t row, std::string_view field) const;  // @pre a Text or Choice field
+  bool operator==(const TableRows&) const = default;
+};
+
 // A matrix parameter is row-major in YAML (a list of rows); Eigen's default storage does not matter to users.
-using ParamValue = std::variant<double, std::int64_t, bool, std::string, std::vector<double>, Eigen::MatrixXd>;
+using ParamValue =
+    std::variant<double, std::int64_t, bool, std::string, std::vector<double>, Eigen::MatrixXd, TableRows>;
 
 // A value as YAML flow text, for `trellis blocks` and messages: 0.08, true, left, "" (empty text), [0, 0],
 // [[0, 1], [2, 3]]. Lists of more than 8 numbers are shortened with their size: [10, 0, 0, ...] (12 values).
@@ -66,6 +84,8 @@ struct ParamSpec {
   int cols = -1;                            // Matrix: exact columns (-1: any, but all rows equal)
   std::vector<std::string> choices;         // Choice
   std::vector<std::string> columns;         // Matrix: column names, so YAML may give rows as maps
+  std::vector<ParamSpec> fields;            // Table: each field's own declaration (Real, Integer, Text, Choice);
+                                            // a field without a default must be given in every row
 
   // Fluent refinements, e.g. param::real("k_x", 0.6, "1/s", "surge gain").in(Interval::above(0)).
   ParamSpec& in(Interval r) { range = r; return *this; }
@@ -99,6 +119,9 @@ ParamSpec vector(std::string name, std::vector<double> fallback, std::string uni
 ParamSpec matrix(std::string name, Eigen::MatrixXd fallback, std::string unit, std::string doc);
 // A file path; relative paths are resolved against the YAML file that wrote them. Empty means "none".
 ParamSpec path(std::string name, std::string fallback, std::string doc);
+// Rows of named fields, each declared by its own spec (units, ranges and choices per field). The default is no
+// rows. @throws std::invalid_argument for a field of another kind, or two fields of one name.
+ParamSpec table(std::string name, std::vector<ParamSpec> fields, std::string doc);
 }  // namespace param
 
 // A parameter that is not right: thrown by a block while it is configured, for checks that involve several
@@ -129,6 +152,7 @@ class Params {
   const std::string& text(std::string_view name) const;  // Text, Choice and Path (Path: absolute, or "")
   const std::vector<double>& vector(std::string_view name) const;
   const Eigen::MatrixXd& matrix(std::string_view name) const;
+  const TableRows& table(std::string_view name) const;
 
   const std::vector<ParamSpec>& specs() const { return *specs_; }
   const std::vector<ParamValue>& values() const { return values_; }

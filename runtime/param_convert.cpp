@@ -1,5 +1,6 @@
 #include "runtime/param_convert.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -47,6 +48,55 @@ std::optional<std::vector<double>> real_list(const ParamSpec& spec, const YAML::
 }
 
 }  // namespace
+
+std::optional<TableCell> convert_table_cell(const ParamSpec& field, const std::string& name, const ValueSpec& value,
+                                            std::string& why) {
+  ParamSpec named = field;
+  named.name = name;
+  const auto v = convert_param(named, value, why);
+  if (!v) return std::nullopt;
+  if (const auto* i = std::get_if<std::int64_t>(&*v)) return static_cast<double>(*i);
+  if (const auto* d = std::get_if<double>(&*v)) return *d;
+  return std::get<std::string>(*v);
+}
+
+std::optional<std::vector<TableCell>> convert_table_row(const ParamSpec& spec, const std::string& name,
+                                                        const ValueSpec& value, std::string& why) {
+  const YAML::Node& row = value.node;
+  std::string fields;
+  for (const ParamSpec& f : spec.fields) fields += (fields.empty() ? "" : ", ") + f.name;
+  if (!row.IsMap()) {
+    why = "parameter '" + name + "' is " + shown(row) + "; expected a map of the fields " + fields;
+    return std::nullopt;
+  }
+  for (auto it = row.begin(); it != row.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    const bool known = std::any_of(spec.fields.begin(), spec.fields.end(), [&](const ParamSpec& f) { return f.name == key; });
+    if (!known) {
+      why = "parameter '" + name + "' has no field '" + key + "' (fields: " + fields + ")";
+      return std::nullopt;
+    }
+  }
+  std::vector<TableCell> cells;
+  for (const ParamSpec& f : spec.fields) {
+    const std::string field_name = name + "." + f.name;
+    if (const YAML::Node e = row[f.name]) {
+      auto cell = convert_table_cell(f, field_name, {e, value.loc}, why);
+      if (!cell) return std::nullopt;
+      cells.push_back(std::move(*cell));
+    } else if (f.is_required()) {
+      why = "parameter '" + field_name + "' is required in every row; expected " + f.describe_expected();
+      return std::nullopt;
+    } else if (const auto* i = std::get_if<std::int64_t>(&*f.default_value)) {
+      cells.emplace_back(static_cast<double>(*i));
+    } else if (const auto* d = std::get_if<double>(&*f.default_value)) {
+      cells.emplace_back(*d);
+    } else {
+      cells.emplace_back(std::get<std::string>(*f.default_value));
+    }
+  }
+  return cells;
+}
 
 std::optional<ParamValue> convert_param(const ParamSpec& spec, const ValueSpec& value, std::string& why) {
   const YAML::Node& n = value.node;
@@ -194,6 +244,26 @@ std::optional<ParamValue> convert_param(const ParamSpec& spec, const ValueSpec& 
         for (int c = 0; c < ncols; ++c) m(r, c) = rows[r][c];
       return m;
     }
+    case ParamKind::Table: {
+      if (!n.IsSequence()) {
+        why = "parameter '" + spec.name + "' = " + shown(n) + " is not a list of rows; " + expected;
+        return std::nullopt;
+      }
+      TableRows table;
+      for (const ParamSpec& f : spec.fields) table.fields.push_back(f.name);
+      for (const YAML::Node& row : n) {
+        auto cells = convert_table_row(spec, spec.name + "[" + std::to_string(table.rows.size()) + "]",
+                                       {row, value.loc}, why);
+        if (!cells) return std::nullopt;
+        table.rows.push_back(std::move(*cells));
+      }
+      const int nrows = static_cast<int>(table.rows.size());
+      if ((spec.length >= 0 && nrows != spec.length) || nrows < spec.min_length) {
+        why = "parameter '" + spec.name + "' has " + std::to_string(nrows) + " rows; " + expected;
+        return std::nullopt;
+      }
+      return table;
+    }
   }
   why = "unsupported parameter kind";
   return std::nullopt;
@@ -226,6 +296,20 @@ YAML::Node param_to_yaml(const ParamValue& value) {
       for (int r = 0; r < m.rows(); ++r) {
         YAML::Node row(YAML::NodeType::Sequence);
         for (int c = 0; c < m.cols(); ++c) row.push_back(real_node(m(r, c)));
+        row.SetStyle(YAML::EmitterStyle::Flow);
+        rows.push_back(row);
+      }
+      return rows;
+    }
+    YAML::Node operator()(const TableRows& t) const {
+      YAML::Node rows(YAML::NodeType::Sequence);
+      for (const auto& cells : t.rows) {
+        YAML::Node row(YAML::NodeType::Map);
+        for (std::size_t j = 0; j < t.fields.size(); ++j) {
+          const TableCell& c = cells[j];
+          row[t.fields[j]] = std::holds_alternative<double>(c) ? real_node(std::get<double>(c))
+                                                               : YAML::Node(std::get<std::string>(c));
+        }
         row.SetStyle(YAML::EmitterStyle::Flow);
         rows.push_back(row);
       }

@@ -140,12 +140,46 @@ bool apply_to_matrix(const ParamSpec& spec, Eigen::MatrixXd& m, const ElementOve
   return true;
 }
 
+// A table: a whole row (a map of fields, defaults filling the others) or one field of a row, by name.
+bool apply_to_table(const ParamSpec& spec, TableRows& t, const ElementOverride& e, std::string& why) {
+  const ElementSelector& s = e.element;
+  const auto rows = static_cast<Eigen::Index>(t.rows.size());
+  if (s.index >= rows) {
+    why = "parameter '" + spec.name + "' has " + counted(rows, "row", "rows") + "; " + e.path() +
+          " is out of range (" + valid_indices(rows) + ")";
+    return false;
+  }
+  const auto row = static_cast<std::size_t>(s.index);
+  if (s.column < 0 && s.field.empty()) {
+    auto cells = convert_table_row(spec, e.path(), e.value, why);
+    if (!cells) return false;
+    t.rows[row] = std::move(*cells);
+    return true;
+  }
+  if (s.field.empty()) {
+    why = "rows of parameter '" + spec.name + "' are selected by field name, so '" + e.path() +
+          "' selects nothing; write " + spec.name + "[" + std::to_string(s.index) + "].FIELD (fields: " +
+          joined(t.fields) + ")";
+    return false;
+  }
+  const int column = t.column(s.field);
+  if (column < 0) {
+    why = "rows of parameter '" + spec.name + "' have no field '" + s.field + "' (fields: " + joined(t.fields) + ")";
+    return false;
+  }
+  auto cell = convert_table_cell(spec.fields[static_cast<std::size_t>(column)], e.path(), e.value, why);
+  if (!cell) return false;
+  t.rows[row][static_cast<std::size_t>(column)] = std::move(*cell);
+  return true;
+}
+
 }  // namespace
 
 bool apply_element_override(const ParamSpec& spec, ParamValue& value, const ElementOverride& e, std::string& why) {
   switch (spec.kind) {
     case ParamKind::Vector: return apply_to_vector(spec, std::get<std::vector<double>>(value), e, why);
     case ParamKind::Matrix: return apply_to_matrix(spec, std::get<Eigen::MatrixXd>(value), e, why);
+    case ParamKind::Table: return apply_to_table(spec, std::get<TableRows>(value), e, why);
     default:
       why = "parameter '" + spec.name + "' is one value (" + spec.describe_expected() + "), not a list, so '" +
             e.path() + "' selects nothing; override it whole";

@@ -18,6 +18,7 @@ ParamValue placeholder(ParamKind kind) {
     case ParamKind::Text:
     case ParamKind::Choice:
     case ParamKind::Path: return std::string();
+    case ParamKind::Table: return TableRows{};
   }
   return 0.0;
 }

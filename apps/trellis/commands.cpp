@@ -129,6 +129,12 @@ int blocks_command(const Options& o) {
       const std::string fallback = p.is_required() ? "required" : "default " + flow_text(*p.default_value);
       std::printf("  %-18s %s; %s\n", p.name.c_str(), fallback.c_str(), p.describe_expected().c_str());
       if (!p.doc.empty()) std::printf("  %-18s %s\n", "", p.doc.c_str());
+      // A table's fields, each with its own default, unit, range or choices.
+      for (const ParamSpec& f : p.fields) {
+        const std::string field_fallback = f.is_required() ? "required" : "default " + flow_text(*f.default_value);
+        std::printf("    .%-15s %s; %s\n", f.name.c_str(), field_fallback.c_str(), f.describe_expected().c_str());
+        if (!f.doc.empty()) std::printf("    %-16s %s\n", "", f.doc.c_str());
+      }
     }
     // Ports can depend on parameters: show those of the default configuration.
     try {

@@ -44,6 +44,7 @@ std::string range_of(const ParamSpec& p) {
     }
     case ParamKind::Text:
     case ParamKind::Path: return "";
+    case ParamKind::Table: return "per field (trellis blocks TYPE)";
   }
   return "";
 }
