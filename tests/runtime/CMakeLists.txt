@@ -1,7 +1,7 @@
 trellis_test(runtime_tests
   SOURCES rational_test.cpp bad_graphs_test.cpp signal_layout_test.cpp graph_loading_test.cpp scheduler_test.cpp
           basic_blocks_test.cpp support_blocks_test.cpp realtime_executor_test.cpp param_test.cpp
-          subsystem_params_test.cpp finite_signals_test.cpp hostile_graphs_test.cpp element_overrides_test.cpp
+          subsystem_params_test.cpp finite_signals_test.cpp hostile_graphs_test.cpp element_overrides_test.cpp table_params_test.cpp
   LIBS trellis_runtime trellis_blocks)
 
 # Counts allocations (it interposes the C allocator), so it is a binary of its own.

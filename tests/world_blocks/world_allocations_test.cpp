@@ -35,7 +35,22 @@ blocks:
   clearance: {type: monitor.obstacle_distance}
   rows: {type: monitor.tree_rows, params: {scene: graphs/orchards/lido.yaml}}
   peaks: {type: monitor.limits}
+  stick: {type: hmi.stick}
+  operator:
+    type: hmi.operator_model
+    params:
+      remnant: 0.02
+      intents:
+        - {do: pass, when: near, obstacle: Obs1, within: 100, side: left, margin: 0.2}
+        - {do: follow, y: 0, heading: 0, duration: 10}
+        - {do: shortcut, x: 30, y: 1, side: left, margin: 1, heading: 3.1416}
+        - {do: stop, when: time, at: 80, duration: 5}
 wires:
+  - command.y -> stick.target
+  - operator.hand -> stick.hand
+  - stick.stick -> operator.stick
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
   - command.y -> robot.u, peaks.u
   - push.d -> robot.d
   - robot.pose -> gnss.pose, imu.pose, rows.pose
