@@ -8,6 +8,8 @@
 // that compute them.
 
 #include <gtest/gtest.h>
+
+#include <tuple>
 #include <unistd.h>
 
 #include <algorithm>
@@ -339,6 +341,25 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
   EXPECT_TRUE(roll_opposes_automatic_turn(L, 166, 172)) << "Obs3";
   EXPECT_EQ(e.metric("row_crossings"), 0.0);
   expect_completed(e, "exp2a");
+}
+
+// Exp 2A with hmi.operator_model in place of the scripted timeline (graphs/examples/exp2a_operator_model.yaml,
+// docs/operator-model.md): the operator's intents pass Obs2 (a shortcut round the row end) and Obs3 on their
+// right, while the CBF still takes the other three; clearances >= 0, no tree-row crossing, finished.
+TEST(Experiments, Exp2aWithTheOperatorModelPassesObs2AndObs3OnTheRight) {
+  const Experiment e = run_experiment("examples/exp2a_operator_model");
+  const Log& L = e.L();
+  EXPECT_GE(e.metric("min_obstacle_clearance"), 0.0);
+  EXPECT_EQ(e.metric("row_crossings"), 0.0);
+  for (const auto& [name, slot, from, until] :
+       {std::tuple{"Obs2", 1, 75.0, 105.0}, std::tuple{"Obs3", 2, 140.0, 170.0}}) {
+    const Pass p = closest_pass(L, slot, from, until);
+    EXPECT_EQ(p.side, +1) << name << " passed on the left";
+    EXPECT_GE(p.clearance, 0.0) << name;
+    EXPECT_GT(L.max("operator.hand[2]", p.t - 3, p.t + 0.5), 0.0) << name << ": not the operator's pass";
+  }
+  EXPECT_EQ(L.max("operator.hand[0]", 0, 70), 0.0);  // the automatic encounters without a hand on the stick
+  expect_completed(e, "exp2a_operator_model");
 }
 
 // An obstacle dead ahead in an aisle does not deadlock the CBF with the experiments' tuning: the robot gets past
