@@ -6,9 +6,11 @@
 # filtering) feeding the controller. The monitors watch the true pose.
 # Disturbance: the paper's bound C_d = 0.1 (Sec. VI-B4), half in each channel (|d_x| <= 0.22 m/s,
 # |d_psi| <= 0.22 rad/s), 4 sines per channel between 0.02 and 0.5 Hz, seeded. Strong in open loop, but in closed
-# loop it gives the field's straight-line errors: 0.12-0.15 m RMS, 0.23 m peak on the straights with this seed,
+# loop it gives the field's straight-line errors: 0.12-0.16 m RMS, 0.24 m peak on the straights with this seed,
 # 0.08-0.19 m RMS and 0.14-0.30 m peaks over seeds 1-10 (the paper: 0.1-0.2 m). Smaller bounds: docs/paper.md,
 # "Experiments".
+# Orchard: orchards/lido_field_rows.yaml and lido_field_serpentine.csv, the field's printed coordinates read in
+# Fig. 3's NED frame and converted into ours by y -> -y (docs/paper.md, "The orchard", decision 8).
 #   trellis run graphs/exp5.yaml -o out/exp5
 name: exp5
 description: Exp 5 (field, re-enacted) - unscaled tracking (6), Table III gains, GNSS/IMU models, disturbance.
@@ -38,14 +40,14 @@ blocks:
   controller:
     include: subsystems/shared_controller.yaml
     params:
-      tracker/reference.file: orchards/lido_serpentine.csv
+      tracker/reference.file: orchards/lido_field_serpentine.csv
       cbf.enabled: false
       tracker/lambda.enabled: false   # law (6): lambda = 1
   tracking:
     type: monitor.tracking_error
   rows:
     type: monitor.tree_rows
-    params: {scene: orchards/lido_rows.yaml}
+    params: {scene: orchards/lido_field_rows.yaml}
   clearance:
     type: monitor.obstacle_distance
   limits:
@@ -106,7 +108,7 @@ plots:
     panels:
       - title: Reference and actual trajectories
         xy: true
-        background: orchards/lido_rows.yaml
+        background: orchards/lido_field_rows.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6

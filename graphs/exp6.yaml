@@ -9,6 +9,8 @@
 # loop it gives the field's straight-line errors: 0.08 m RMS, 0.19 m peak on the straights with this seed,
 # 0.08-0.19 m RMS and 0.14-0.30 m peaks over seeds 1-10 (the paper: 0.1-0.2 m). Smaller bounds: docs/paper.md,
 # "Experiments".
+# Orchard: orchards/lido_field_rows.yaml and lido_field_serpentine.csv, the field's printed coordinates read in
+# Fig. 3's NED frame and converted into ours by y -> -y (docs/paper.md, "The orchard", decision 8).
 #   trellis run graphs/exp6.yaml -o out/exp6
 name: exp6
 description: Exp 6 (field, re-enacted) - lambda-scaled tracking (18), Table III gains, GNSS/IMU models, disturbance.
@@ -38,13 +40,13 @@ blocks:
   controller:
     include: subsystems/shared_controller.yaml
     params:
-      tracker/reference.file: orchards/lido_serpentine.csv
+      tracker/reference.file: orchards/lido_field_serpentine.csv
       cbf.enabled: false
   tracking:
     type: monitor.tracking_error
   rows:
     type: monitor.tree_rows
-    params: {scene: orchards/lido_rows.yaml}
+    params: {scene: orchards/lido_field_rows.yaml}
   clearance:
     type: monitor.obstacle_distance
   limits:
@@ -105,7 +107,7 @@ plots:
     panels:
       - title: Reference and actual trajectories
         xy: true
-        background: orchards/lido_rows.yaml
+        background: orchards/lido_field_rows.yaml
         xlabel: x [m]
         ylabel: y [m]
         height: 1.6

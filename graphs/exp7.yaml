@@ -1,15 +1,13 @@
 # Experiment 7 (Sec. VI-B2, Fig. 16), re-enacted in simulation: the CBF collision avoidance (32) on the LIDO
-# serpentine with the field obstacle set (orchards/lido.yaml): Obs1 (10, 2.8), Obs2 (-1.2, 3.8) in the near headland
-# turn, Obs3 (10, 7.7), and one virtual obstacle moving along +X at 0.35 m/s from (5, 0), met first. Table III's
-# gains (k_x 0.6, k_psi 1.7, c 0.8), lambda and time scaling on, no operator (the stick is released: u = u_a). The
-# field world as in exp6.yaml: disturbance C_d = 0.1, RTK GNSS, IMU, the localisation node; the monitors watch the
-# true pose.
-# CBF: tuned for the 2.7 m aisles as in exp2a.yaml (K 1, C 0.2, k_cbf 4, r_max 0.5, rate_fraction 0.8), and turning
-# to the RIGHT here. Sec. VI-B2 does not say which side the field CBF took; on this geometry the left side (the
-# default, Exp 2A/8) cannot pass: Obs2 lies inside the right-hand near turn, Obs3 0.4 m to the robot's left beside
-# the tree line y = 6.75. With turn_side: left (--set controller/cbf.turn_side=left) the robot enters Obs2's safe
-# circle (-0.40 m) and crosses the tree line beside Obs3 twice (docs/paper.md, "Experiments", Exp 7). The printed
-# yaw term of (32) read with Fig. 2's Z up turns right (D6).
+# serpentine with the field obstacle set (orchards/lido_field.yaml: the printed field coordinates read in Fig. 3's
+# NED frame and converted into ours by y -> -y, docs/paper.md "The orchard", decision 8): Obs1 (10, -2.8),
+# Obs2 (-1.2, -3.8) inside the near headland turn (a left turn), Obs3 (10, -7.7), and one virtual obstacle moving
+# along +X at 0.35 m/s from (5, 0), met first. Table III's gains (k_x 0.6, k_psi 1.7, c 0.8), lambda and time
+# scaling on, no operator (the stick is released: u = u_a). The field world as in exp6.yaml: disturbance
+# C_d = 0.1, RTK GNSS, IMU, the localisation node; the monitors watch the true pose.
+# CBF: tuned for the 2.7 m aisles as in exp2a.yaml (K 1, C 0.2, k_cbf 4, r_max 0.5, rate_fraction 0.8), turning to
+# the paper's default side, left, as in every graph (D6). With the NED reading that side passes Obs3 on its wide
+# side and Obs2 on the inside of the near turn, where the field run's violation happened.
 #   trellis run graphs/exp7.yaml -o out/exp7
 name: exp7
 description: Exp 7 (field, re-enacted) - CBF collision avoidance, field obstacle set, GNSS/IMU models, disturbance.
@@ -36,7 +34,7 @@ blocks:
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: world.obstacles
     params:
-      scene: orchards/lido.yaml
+      scene: orchards/lido_field.yaml
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of
       # the CBF's reach), so that it stays inside the trajectory plot instead of running on for ever.
       scene_moving: false
@@ -50,13 +48,13 @@ blocks:
   controller:
     include: subsystems/shared_controller.yaml
     params:
-      tracker/reference.file: orchards/lido_serpentine.csv
-      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: right}
+      tracker/reference.file: orchards/lido_field_serpentine.csv
+      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
     type: monitor.tracking_error
   rows:
     type: monitor.tree_rows
-    params: {scene: orchards/lido.yaml}
+    params: {scene: orchards/lido_field.yaml}
   clearance:
     type: monitor.obstacle_distance
   limits:
@@ -110,7 +108,7 @@ plots:
     panels:
       - title: Reference and actual trajectories, with obstacle locations
         xy: true
-        background: orchards/lido.yaml
+        background: orchards/lido_field.yaml
         obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving
         xlabel: x [m]
         ylabel: y [m]

@@ -193,10 +193,13 @@ bool roll_opposes_automatic_turn(const Log& L, double from, double until) {
   }));
 }
 
-// The serpentine's end (lido_serpentine.csv): (0, 8.1).
-void expect_completed(const Experiment& e, const char* what) {
+// The serpentine's end: (0, 8.1) in the simulation experiments (lido_serpentine.csv, the printed coordinates as
+// they are) and (0, -8.1) in the field ones (lido_field_serpentine.csv, the printed coordinates read in NED and
+// mirrored, y -> -y; docs/paper.md, "The orchard", decision 8).
+constexpr double kSimulationEndY = 8.1, kFieldEndY = -8.1;
+void expect_completed(const Experiment& e, const char* what, double end_y = kSimulationEndY) {
   EXPECT_GT(e.metric("finished_s"), 0.0) << what << ": the reference never reached its end";
-  EXPECT_LT(std::hypot(e.L()["robot.pose[0]"].back(), e.L()["robot.pose[1]"].back() - 8.1), 0.5)
+  EXPECT_LT(std::hypot(e.L()["robot.pose[0]"].back(), e.L()["robot.pose[1]"].back() - end_y), 0.5)
       << what << ": the robot did not reach the end of the serpentine";
 }
 
@@ -393,13 +396,15 @@ void expect_field_tracking(const char* name) {
   EXPECT_EQ(e.metric("row_crossings"), 0.0) << name;
   EXPECT_GT(e.metric("min_row_clearance"), 0.3) << name;
   EXPECT_EQ(e.metric("pose_stale_s"), 0.0) << name;
-  expect_completed(e, name);
+  expect_completed(e, name, kFieldEndY);
 }
 TEST(Experiments, Exp5FieldUnscaledTrackingErrorOnTheStraights) { expect_field_tracking("exp5"); }
 TEST(Experiments, Exp6FieldScaledTrackingErrorOnTheStraights) { expect_field_tracking("exp6"); }
 
 // Exp 7 (Fig. 16): the CBF alone passes all four obstacles and completes; the disturbance and the 10 Hz pose
-// may push it into a safe circle by less than the field's 0.1 m.
+// may push it into a safe circle by less than the field's 0.1 m. The field scene is the printed one read in NED
+// (lido_field.yaml), and the CBF turns to the paper's default side, left, so every obstacle ends up on the
+// robot's right (side -1), Obs2 passed on the inside of the near turn.
 TEST(Experiments, Exp7FieldCbfPassesTheFieldObstaclesAndCompletes) {
   const Experiment e = run_experiment("exp7");
   const Log& L = e.L();
@@ -408,11 +413,11 @@ TEST(Experiments, Exp7FieldCbfPassesTheFieldObstaclesAndCompletes) {
                                    std::tuple{2, 140.0, 175.0}}) {
     const Pass p = closest_pass(L, slot, from, until);
     EXPECT_LT(p.clearance, 1.0) << "slot " << slot << ": not an encounter";
-    EXPECT_EQ(p.side, +1) << "slot " << slot;  // turn_side: right in this graph
+    EXPECT_EQ(p.side, -1) << "slot " << slot;  // turn_side: left, the paper's default
     EXPECT_GT(L.max("controller/cbf.active[0]", from, until), 0.0) << "slot " << slot;
   }
   EXPECT_EQ(e.metric("row_crossings"), 0.0);
-  expect_completed(e, "exp7");
+  expect_completed(e, "exp7", kFieldEndY);
 }
 
 // Exp 8 (Figs. 17-19): the operator forces Obs2 to the right, then stops the robot at t = 100 s: the automatic

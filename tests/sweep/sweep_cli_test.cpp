@@ -246,11 +246,11 @@ TEST(Sweep, TheMovableConesAtTheirNominalPlacesAreExp7) {
   ASSERT_EQ(trellis("run graphs/exp7.yaml --no-plots -q --set clock.duration=40 -o " + plain).status, 0);
   const Result r = trellis("run graphs/exp7.yaml --no-plots -q --set clock.duration=40 -o " + movable +
                            " --set 'obstacles.scene=\"\"' --set 'obstacles.static_names=Obs1, Obs2, Obs3' --set "
-                           "'obstacles.static=[{x: 10, y: 2.8, r_safe: 0.6}, {x: -1.2, y: 3.8, r_safe: 0.6}, {x: 10, y: 7.7, r_safe: 0.6}]'");
+                           "'obstacles.static=[{x: 10, y: -2.8, r_safe: 0.6}, {x: -1.2, y: -3.8, r_safe: 0.6}, {x: 10, y: -7.7, r_safe: 0.6}]'");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(read(plain + "/signals.csv"), read(movable + "/signals.csv"));
   const std::string campaign = read("graphs/campaigns/exp7_field_jitter.yaml");
-  EXPECT_NE(campaign.find("obstacles.static: [{x: 10, y: 2.8, r_safe: 0.6}, {x: -1.2, y: 3.8, r_safe: 0.6}, {x: 10, y: 7.7, r_safe: 0.6}]"),
+  EXPECT_NE(campaign.find("obstacles.static: [{x: 10, y: -2.8, r_safe: 0.6}, {x: -1.2, y: -3.8, r_safe: 0.6}, {x: 10, y: -7.7, r_safe: 0.6}]"),
             std::string::npos) << "the campaign's cones are no longer the ones this test checks";
 }
 
