@@ -1,10 +1,12 @@
 # Experiment 8 (Sec. VI-B3, Figs. 17-19), re-enacted in simulation: the full shared controller (39) with the CBF
-# (32), lambda and time scaling, on the LIDO serpentine with the field obstacle set (orchards/lido.yaml), the field
-# world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation node) and Table III's gains.
-# The CBF turns to the left (the paper's default here: "by default, avoids the obstacle by turning to the left") and
-# avoids the moving obstacle, Obs1 and Obs3 on its own; the scripted operator forces the avoidance of Obs2 to the
-# right (between its safe circle and the last tree of the middle line), and then holds the stick at rest from
-# t = 100 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
+# (32), lambda and time scaling, on the LIDO serpentine with the field obstacle set (orchards/lido_field.yaml: the
+# printed field coordinates read in Fig. 3's NED frame and converted into ours by y -> -y, docs/paper.md "The
+# orchard", decision 8), the field world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation
+# node) and Table III's gains.
+# The CBF turns to the left (the paper's default: "by default, avoids the obstacle by turning to the left", as in
+# every graph) and avoids the moving obstacle, Obs1 and Obs3 on its own; the operator forces the avoidance of Obs2
+# to the right, round the open outside of the near (left) headland turn, and then holds the stick at rest from
+# t = 100 s for 15 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
 # CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
@@ -34,23 +36,21 @@ blocks:
     type: hmi.scripted_operator
     params:
       # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
-      # Obs2 sequence was found by a search over the segment times and positions for this seed (docs/paper.md,
+      # Obs2 sequence was set by hand in a few trial runs of this seed, for this geometry (open loop: docs/paper.md,
       # "Experiments", X3 and Exp 8).
       timeline:
-        # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the last
-        # tree of the middle line (0, 4.05): slow down (pitch 0.187, about 0.3 m/s), pivot right, drive, creep
-        # west with a right roll, then a right turn around the tree end into the third aisle.
-        - {t_start: 76.0, t_end: 85.67, pitch: 0.187, roll: 0.0, grip: 1}
-        - {t_start: 85.67, t_end: 87.51, pitch: 0.0, roll: -0.4, grip: 1}
-        - {t_start: 87.51, t_end: 90.95, pitch: 0.187, roll: 0.099, grip: 1}
-        - {t_start: 90.95, t_end: 91.05, pitch: 0.0, roll: 0.4, grip: 1}
-        - {t_start: 91.05, t_end: 94.63, pitch: 0.187, roll: -0.189, grip: 1}
-        - {t_start: 94.63, t_end: 99.5, pitch: 0.187, roll: -0.087, grip: 1}
+        # Obs2 (-1.2, -3.8), 0.12 m inside the near headland turn (a left turn), passed on its right: round the
+        # outside of the turn, through the open headland. Slow down and keep heading -X past the turn's start
+        # (pitch 0.2, about 0.3 m/s; roll 0 against the tracker's left turn), orbit the cone on the left at about
+        # 1.1 m, then drive straight into the third aisle and let go.
+        - {t_start: 79.5, t_end: 83.1, pitch: 0.2, roll: 0.0, grip: 1}
+        - {t_start: 83.1, t_end: 88.0, pitch: 0.2, roll: 0.15, grip: 1}
+        - {t_start: 88.0, t_end: 92.0, pitch: 0.25, roll: -0.05, grip: 1}
         - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: world.obstacles
     params:
-      scene: orchards/lido.yaml
+      scene: orchards/lido_field.yaml
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of
       # the CBF's reach), so that it stays inside the trajectory plot instead of running on for ever.
       scene_moving: false
@@ -64,13 +64,13 @@ blocks:
   controller:
     include: subsystems/shared_controller.yaml
     params:
-      tracker/reference.file: orchards/lido_serpentine.csv
+      tracker/reference.file: orchards/lido_field_serpentine.csv
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
     type: monitor.tracking_error
   rows:
     type: monitor.tree_rows
-    params: {scene: orchards/lido.yaml}
+    params: {scene: orchards/lido_field.yaml}
   clearance:
     type: monitor.obstacle_distance
   limits:
@@ -129,7 +129,7 @@ plots:
     panels:
       - title: a) Reference and actual trajectories, with obstacle locations
         xy: true
-        background: orchards/lido.yaml
+        background: orchards/lido_field.yaml
         obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving
         xlabel: x [m]
         ylabel: y [m]

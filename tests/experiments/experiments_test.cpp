@@ -420,10 +420,11 @@ TEST(Experiments, Exp7FieldCbfPassesTheFieldObstaclesAndCompletes) {
   expect_completed(e, "exp7", kFieldEndY);
 }
 
-// Exp 8 (Figs. 17-19): the operator forces Obs2 to the right, then stops the robot at t = 100 s: the automatic
-// command rises above 1 m/s, lambda scaling and time scaling become active; the CBF passes the moving obstacle and
-// Obs1 on the left on its own; the serpentine is completed.
-TEST(Experiments, Exp8FieldSharedControlStopAtHundredSecondsAndObs2OnTheRight) {
+// Exp 8 (Figs. 17-19) on the field scene read in NED (lido_field.yaml): the CBF, turning left, passes the moving
+// obstacle, Obs1 and Obs3 on its own; the operator forces Obs2 to the right, round the open outside of the near
+// (left) turn, then stops the robot at t = 100 s: the automatic command rises above 1 m/s, lambda scaling and time
+// scaling become active. No safe circle is entered, no tree line crossed, and the serpentine is completed.
+TEST(Experiments, Exp8FieldSharedControlPassesEveryObstacleStopsAtHundredSecondsAndObs2OnTheRight) {
   const Experiment e = run_experiment("exp8");
   const Log& L = e.L();
   expect_stopped(e, 100, 115, "stop at 100 s");
@@ -432,16 +433,25 @@ TEST(Experiments, Exp8FieldSharedControlStopAtHundredSecondsAndObs2OnTheRight) {
   EXPECT_GT(L.max("controller/tracker/time_scale.active[0]", 100, 115), 0.0);  // Fig. 19
   EXPECT_GT(e.metric("e_xy_max_stop"), 2.0);  // "exceeding the chosen threshold of 2 m"
   EXPECT_LT(e.metric("e_xy_max_stop"), 4.0);
+  EXPECT_GE(e.metric("min_obstacle_clearance"), 0.0);  // every base tick: "no collision"
+  EXPECT_EQ(e.metric("row_crossings"), 0.0);           // "without colliding with tree lines"
   const Pass obs2 = closest_pass(L, 1, 75, 100);
   EXPECT_EQ(obs2.side, +1) << "Obs2 passed on the left";
   EXPECT_GE(obs2.clearance, 0.0);
-  for (auto [slot, from, until] : {std::tuple{3, 5.0, 35.0}, std::tuple{0, 55.0, 75.0}}) {
+  EXPECT_GT(L.max("operator.hand[2]", obs2.t - 8, obs2.t + 1), 0.0) << "Obs2: not the operator's pass";
+  // On the outside of the near turn: farther from the turn's centre, the end of the middle tree line (0, -4.05),
+  // than Obs2 (1.23 m).
+  EXPECT_GT(std::hypot(L.at("robot.pose[0]", obs2.t), L.at("robot.pose[1]", obs2.t) + 4.05), std::hypot(1.2, 0.25))
+      << "Obs2 passed inside the turn";
+  for (auto [slot, from, until] : {std::tuple{3, 5.0, 35.0}, std::tuple{0, 55.0, 75.0}, std::tuple{2, 140.0, 200.0}}) {
     const Pass p = closest_pass(L, slot, from, until);
-    EXPECT_EQ(p.side, -1) << "slot " << slot;
+    EXPECT_LT(p.clearance, 1.0) << "slot " << slot << ": not an encounter";
+    EXPECT_EQ(p.side, -1) << "slot " << slot;  // the CBF's left turn
     EXPECT_GE(p.clearance, 0.0) << "slot " << slot;
-    EXPECT_EQ(L.max("operator.hand[0]", from, until), 0.0) << "slot " << slot;
+    EXPECT_GT(L.max("controller/cbf.active[0]", from, until), 0.0) << "slot " << slot << ": the CBF did not act";
+    EXPECT_EQ(L.max("operator.hand[0]", from, until), 0.0) << "slot " << slot << ": the operator touched the stick";
   }
-  expect_completed(e, "exp8");
+  expect_completed(e, "exp8", kFieldEndY);
 }
 
 }  // namespace
