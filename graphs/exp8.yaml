@@ -4,9 +4,10 @@
 # orchard", decision 8), the field world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation
 # node) and Table III's gains.
 # The CBF turns to the left (the paper's default: "by default, avoids the obstacle by turning to the left", as in
-# every graph) and avoids the moving obstacle, Obs1 and Obs3 on its own; the operator forces the avoidance of Obs2
-# to the right, round the open outside of the near (left) headland turn, and then holds the stick at rest from
-# t = 100 s for 15 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
+# every graph) and avoids the moving obstacle, Obs1 and Obs3 on its own; the operator (hmi.operator_model, in
+# operator terms below) forces the avoidance of Obs2 to the right, round the open outside of the near (left)
+# headland turn, and then holds the stick at rest from t = 100 s for 15 s: the robot stops, lambda scaling (V > c)
+# and time scaling become active (Figs. 18, 19).
 # CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
@@ -33,20 +34,20 @@ blocks:
   stick:
     type: hmi.stick
   operator:
-    type: hmi.scripted_operator
+    # The operator at the station (docs/operator-model.md): sees the robot and the cones, steers through the stick
+    # with a 0.25 s reaction delay, McRuer's crossover gain and a 0.1 s neuromuscular lag.
+    type: hmi.operator_model
     params:
-      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
-      # Obs2 sequence was set by hand in a few trial runs of this seed, for this geometry (open loop: docs/paper.md,
-      # "Experiments", X3 and Exp 8).
-      timeline:
-        # Obs2 (-1.2, -3.8), 0.12 m inside the near headland turn (a left turn), passed on its right: round the
-        # outside of the turn, through the open headland. Slow down and keep heading -X past the turn's start
-        # (pitch 0.2, about 0.3 m/s; roll 0 against the tracker's left turn), orbit the cone on the left at about
-        # 1.1 m, then drive straight into the third aisle and let go.
-        - {t_start: 79.5, t_end: 83.1, pitch: 0.2, roll: 0.0, grip: 1}
-        - {t_start: 83.1, t_end: 88.0, pitch: 0.2, roll: 0.15, grip: 1}
-        - {t_start: 88.0, t_end: 92.0, pitch: 0.25, roll: -0.05, grip: 1}
-        - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
+      reaction_delay: 0.25
+      intents:
+        # Within 3 m of Obs2 (-1.2, -3.8), 0.12 m inside the near headland turn (a left turn), pass it on its right,
+        # the open outside of the turn, 0.3 m beyond its safe circle, at 0.3 m/s; once it is abeam, go on round it
+        # on the left at 1 m until heading along the third aisle (+X), and let go (the controller takes the robot
+        # back onto the aisle).
+        - {do: pass, when: near, obstacle: Obs2, within: 3.0, side: right, margin: 0.3, speed: 0.3}
+        - {do: shortcut, x: -1.2, y: -3.8, side: left, margin: 1.0, speed: 0.3, heading: 0}
+        # At t = 100 s hold the stick at rest for 15 s: the robot stops (Fig. 17).
+        - {do: stop, when: time, at: 100, duration: 15}
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: world.obstacles
     params:
@@ -92,12 +93,15 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
 log:
   period: 0.05
-  signals: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, operator.hand, controller.mapped,
-            controller.u, controller.u_a, controller.u_lambda, controller.u_o, controller.V_h, controller.weights,
-            controller.lambda, controller.V, controller.lambda_active, controller.epsilon,
+  signals: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, operator.hand, operator.intent,
+            controller.mapped, controller.u, controller.u_a, controller.u_lambda, controller.u_o, controller.V_h,
+            controller.weights, controller.lambda, controller.V, controller.lambda_active, controller.epsilon,
             controller.time_scale_active, controller.pose_d, controller.h, controller.B, controller.I, controller.J,
             controller.cbf_active, controller.e_xy, controller.finished, obstacles.obstacles, tracking.e_xy,
             rows.clearance, rows.crossings, clearance.clearance, clearance.dis2obs, clearance.nearest]

@@ -9,7 +9,7 @@
 name: operator_drivers_can_stick
 description: Operator station with the force-feedback side stick on SocketCAN; Joy out, target and stiffness to the stick.
 base: operator.yaml
-remove: [stick, operator]
+remove: [stick, operator, seen, obstacles]   # the human at the station sees the robot and the cones
 blocks:
   stick:
     type: drivers.can_side_stick

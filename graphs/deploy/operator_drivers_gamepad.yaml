@@ -12,7 +12,7 @@
 name: operator_drivers_gamepad
 description: Operator station with a gamepad (evdev) driving the operator's stick input; Joy out, target in.
 base: operator.yaml
-remove: [stick, operator]
+remove: [stick, operator, seen, obstacles]   # the human at the station sees the robot and the cones
 blocks:
   stick:
     type: drivers.evdev_joystick

@@ -5,7 +5,7 @@
 // whose operator stops at 6 s instead of exp8's 100 s (docs/deploy.md compares exp8 itself deployed and simulated).
 //
 // Timeline (wall clock from the launch, about 33 s in all):
-//   0-23 s   the orchard mission: tracking, the operator's scripted stop (operator time 6-10 s), recovery;
+//   0-23 s   the orchard mission: tracking, the operator model's stop (operator time 6-10 s), recovery;
 //   23 s     the operator process is killed (SIGKILL): after 0.25 s the robot treats the stick as released and
 //            continues automatically (u = u_a);
 //   27 s     the simulated robot, the pose publisher, is killed: after 0.3 s the robot sends zero commands;
@@ -171,10 +171,11 @@ TEST(FieldOnLoopback, FollowsStopsAndFailsSafe) {
   EXPECT_GT(robot["pose.pose[0]"][at_kill], 12.0);
   EXPECT_LT(std::abs(robot["pose.pose[1]"][at_kill]), 0.3) << "still in the first aisle";
 
-  // 2. The operator's scripted stop (operator time 6-10 s: the hand holds the stick at rest, its grip ramping in
-  //    and out over 0.2 s) stops the robot. The robot sees the hold in the Joy it receives (stick.raw) while the
-  //    target it publishes asks for speed; the hold must last as scripted, start within a second of the
-  //    scripted time (the processes start within a fraction of a second of each other), and from 0.8 s into it
+  // 2. The operator's stop (operator time 6-10 s, hmi.operator_model: after its 0.25 s reaction delay the hand
+  //    holds the stick at rest, its grip ramping in and out over 0.2 s) stops the robot. The robot sees the hold
+  //    in the Joy it receives (stick.raw) while the target it publishes asks for speed; the hold must last as
+  //    intended, start within a second of the intended time (the processes start within a fraction of a second
+  //    of each other), and from 0.8 s into it
   //    to 0.3 s before its end (where the grip starts to ramp out) the command stays below 0.1 m/s (the stick,
   //    held firmly at rest against its feedback spring, deflects by a few hundredths: about 0.05 m/s).
   const auto holding = [&](std::size_t i) {

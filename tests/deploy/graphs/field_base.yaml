@@ -27,11 +27,11 @@ blocks:
     params: {lever_arm: [0.2, 0.0]}
   stick:
     type: hmi.stick
-  operator:
-    type: hmi.scripted_operator
+  operator:                      # exp8's kind of operator, with its ports (pose, obstacles, stick)
+    type: hmi.operator_model
     params:
-      timeline:
-        - {t_start: 6, t_end: 10, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop
+      intents:
+        - {do: stop, when: time, at: 6, duration: 4}   # hold the stick at rest: stop
   obstacles:
     type: world.obstacles
     params: {static: [[12, 8.1, 0.6], [20, 8.1, 0.6]], capacity: 4}   # in the fourth aisle, two slots empty
@@ -65,6 +65,9 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
 log:
   period: 0.01
