@@ -1,10 +1,13 @@
 # Experiment 8 (Sec. VI-B3, Figs. 17-19), re-enacted in simulation: the full shared controller (39) with the CBF
-# (32), lambda and time scaling, on the LIDO serpentine with the field obstacle set (orchards/lido.yaml), the field
-# world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation node) and Table III's gains.
-# The CBF turns to the left (the paper's default here: "by default, avoids the obstacle by turning to the left") and
-# avoids the moving obstacle, Obs1 and Obs3 on its own; the scripted operator forces the avoidance of Obs2 to the
-# right (between its safe circle and the last tree of the middle line), and then holds the stick at rest from
-# t = 100 s: the robot stops, lambda scaling (V > c) and time scaling become active (Figs. 18, 19).
+# (32), lambda and time scaling, on the LIDO serpentine with the field obstacle set (orchards/lido_field.yaml: the
+# printed field coordinates read in Fig. 3's NED frame and converted into ours by y -> -y, docs/paper.md "The
+# orchard", decision 8), the field world of exp6.yaml (disturbance C_d = 0.1, RTK GNSS, IMU, the localisation
+# node) and Table III's gains.
+# The CBF turns to the left (the paper's default: "by default, avoids the obstacle by turning to the left", as in
+# every graph) and avoids the moving obstacle, Obs1 and Obs3 on its own; the operator (hmi.operator_model, in
+# operator terms below) forces the avoidance of Obs2 to the right, round the open outside of the near (left)
+# headland turn, and then holds the stick at rest from t = 100 s for 15 s: the robot stops, lambda scaling (V > c)
+# and time scaling become active (Figs. 18, 19).
 # CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
@@ -31,26 +34,24 @@ blocks:
   stick:
     type: hmi.stick
   operator:
-    type: hmi.scripted_operator
+    # The operator at the station (docs/operator-model.md): sees the robot and the cones, steers through the stick
+    # with a 0.25 s reaction delay, McRuer's crossover gain and a 0.1 s neuromuscular lag.
+    type: hmi.operator_model
     params:
-      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0); the
-      # Obs2 sequence was found by a search over the segment times and positions for this seed (docs/paper.md,
-      # "Experiments", X3 and Exp 8).
-      timeline:
-        # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the last
-        # tree of the middle line (0, 4.05): slow down (pitch 0.187, about 0.3 m/s), pivot right, drive, creep
-        # west with a right roll, then a right turn around the tree end into the third aisle.
-        - {t_start: 76.0, t_end: 85.67, pitch: 0.187, roll: 0.0, grip: 1}
-        - {t_start: 85.67, t_end: 87.51, pitch: 0.0, roll: -0.4, grip: 1}
-        - {t_start: 87.51, t_end: 90.95, pitch: 0.187, roll: 0.099, grip: 1}
-        - {t_start: 90.95, t_end: 91.05, pitch: 0.0, roll: 0.4, grip: 1}
-        - {t_start: 91.05, t_end: 94.63, pitch: 0.187, roll: -0.189, grip: 1}
-        - {t_start: 94.63, t_end: 99.5, pitch: 0.187, roll: -0.087, grip: 1}
-        - {t_start: 100, t_end: 115, pitch: 0, roll: 0, grip: 1}   # hold the stick at rest: stop (Fig. 17)
+      reaction_delay: 0.25
+      intents:
+        # Within 3 m of Obs2 (-1.2, -3.8), 0.12 m inside the near headland turn (a left turn), pass it on its right,
+        # the open outside of the turn, 0.3 m beyond its safe circle, at 0.3 m/s; once it is abeam, go on round it
+        # on the left at 1 m until heading along the third aisle (+X), and let go (the controller takes the robot
+        # back onto the aisle).
+        - {do: pass, when: near, obstacle: Obs2, within: 3.0, side: right, margin: 0.3, speed: 0.3}
+        - {do: shortcut, x: -1.2, y: -3.8, side: left, margin: 1.0, speed: 0.3, heading: 0}
+        # At t = 100 s hold the stick at rest for 15 s: the robot stops (Fig. 17).
+        - {do: stop, when: time, at: 100, duration: 15}
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: world.obstacles
     params:
-      scene: orchards/lido.yaml
+      scene: orchards/lido_field.yaml
       # The scene's moving obstacle as a path that ends at x = 34 m, 6.6 m beyond the far headland turn (out of
       # the CBF's reach), so that it stays inside the trajectory plot instead of running on for ever.
       scene_moving: false
@@ -64,13 +65,13 @@ blocks:
   controller:
     include: subsystems/shared_controller.yaml
     params:
-      tracker/reference.file: orchards/lido_serpentine.csv
+      tracker/reference.file: orchards/lido_field_serpentine.csv
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
     type: monitor.tracking_error
   rows:
     type: monitor.tree_rows
-    params: {scene: orchards/lido.yaml}
+    params: {scene: orchards/lido_field.yaml}
   clearance:
     type: monitor.obstacle_distance
   limits:
@@ -92,12 +93,15 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
 log:
   period: 0.05
-  signals: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, operator.hand, controller.mapped,
-            controller.u, controller.u_a, controller.u_lambda, controller.u_o, controller.V_h, controller.weights,
-            controller.lambda, controller.V, controller.lambda_active, controller.epsilon,
+  signals: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, operator.hand, operator.intent,
+            controller.mapped, controller.u, controller.u_a, controller.u_lambda, controller.u_o, controller.V_h,
+            controller.weights, controller.lambda, controller.V, controller.lambda_active, controller.epsilon,
             controller.time_scale_active, controller.pose_d, controller.h, controller.B, controller.I, controller.J,
             controller.cbf_active, controller.e_xy, controller.finished, obstacles.obstacles, tracking.e_xy,
             rows.clearance, rows.crossings, clearance.clearance, clearance.dis2obs, clearance.nearest]
@@ -129,7 +133,7 @@ plots:
     panels:
       - title: a) Reference and actual trajectories, with obstacle locations
         xy: true
-        background: orchards/lido.yaml
+        background: orchards/lido_field.yaml
         obstacles: obstacles.obstacles   # each record by its name: Obs1..Obs3, Moving
         xlabel: x [m]
         ylabel: y [m]
