@@ -1,9 +1,12 @@
-# Experiment 1A (Sec. VI-A2, Fig. 9): shared control (39) without time scaling. The operator holds the stick at rest
-# 25-40 s, 70-80 s and 140-160 s; the robot stops while the reference keeps evolving, and after each release the
-# automatic controller takes a shortcut to the reference, here through a tree row of the LIDO orchard.
+# Experiment 1A (Sec. VI-A2, Fig. 9): shared control (39) without time scaling. The operator stops the robot three
+# times, for 15 s from t = 25 s, 10 s from 70 s and 20 s from 140 s; the robot stops while the reference keeps
+# evolving, and after each release the automatic controller takes a shortcut to the reference, here through a tree
+# row of the LIDO orchard.
 # Fig. 3 closed: robot (plant.unicycle) <- controller (subsystems/shared_controller.yaml) <- stick (hmi.stick)
-# <- operator (hmi.scripted_operator); no obstacles (an empty slot), CBF off (Table I: no obstacle avoidance),
-# lambda scaling on with the simulation's c = 0.7, time scaling off.
+# <- operator (hmi.operator_model: a human who reacts with a delay, a lag and a remnant); no obstacles (an empty
+# slot), CBF off (Table I: no obstacle avoidance), lambda scaling on with the simulation's c = 0.7, time scaling off.
+# Robust over reaction delays 0.1-1.0 s, tracker gains +-30 % and the remnant's seed:
+# graphs/campaigns/robust_exp1a.yaml, docs/robustness-exp1.md.
 #   trellis run graphs/exp1a.yaml -o out/exp1a
 name: exp1a
 description: Exp 1A - shared control without time scaling; three operator stops; shortcuts through the tree rows.
@@ -17,12 +20,21 @@ blocks:
   stick:
     type: hmi.stick
   operator:
-    type: hmi.scripted_operator
+    type: hmi.operator_model
     params:
-      timeline:                # hold the stick at rest (stop), Sec. VI-A2
-        - {t_start: 25, t_end: 40, pitch: 0, roll: 0, grip: 1}
-        - {t_start: 70, t_end: 80, pitch: 0, roll: 0, grip: 1}
-        - {t_start: 140, t_end: 160, pitch: 0, roll: 0, grip: 1}
+      reaction_delay: 0.25     # McRuer's effective delay for a remote station (docs/operator-model.md)
+      remnant: 0.02            # a small unsteady hand while it holds the stick (Levison); the graph's seed draws it
+      # The paper gives the stops by the clock, and without time scaling the reference is a function of the clock
+      # alone: how far it runs away during a stop is its duration times u_d, wherever the robot stopped. So the
+      # stops start at the paper's times (the operator reacts to the clock with the reaction delay) and last the
+      # paper's durations; between them the hand is off the stick.
+      intents:
+        # "the human operator first commands the UGV to stop for 15s between t = 25 s and t = 40 s"
+        - {do: stop, when: time, at: 25, duration: 15}
+        # "then again for 10s between t = 70 s and t = 80 s"
+        - {do: stop, when: time, at: 70, duration: 10}
+        # "and finally for 20s from t = 140 s and t = 160 s"
+        - {do: stop, when: time, at: 140, duration: 20}
   obstacles:
     type: world.obstacles
     params: {capacity: 1}      # no obstacles in Exp 1A: one empty slot
@@ -48,13 +60,15 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
   - robot.pose[0:2] -> tracking.position, clearance.position
   - controller.pose_d[0:2] -> tracking.reference
   - controller.cbf_active -> clearance.active
 log:
   period: 0.05
-  signals: [robot.pose, stick.stick, operator.hand, controller.mapped, controller.u, controller.u_a,
+  signals: [robot.pose, stick.stick, operator.hand, operator.intent, controller.mapped, controller.u, controller.u_a,
             controller.u_lambda, controller.V_h, controller.weights, controller.lambda, controller.V,
             controller.lambda_active, controller.epsilon, controller.time_scale_active, controller.pose_d,
             controller.finished, tracking.e_xy, rows.clearance, rows.crossings]
@@ -70,17 +84,24 @@ metrics:
   lambda_active_s: {signal: "controller.lambda_active[0]", reduce: time_nonzero}
   lambda_max: {signal: "controller.lambda[0]", reduce: max}
   max_abs_u_a: {signal: "controller.u_a[0]", reduce: max_abs}
-  # the robot during the stops (after 3 s to settle) and the error they leave
-  max_speed_stop1: {signal: "controller.u[0]", reduce: max_abs, from: 28, until: 39.7}
-  max_speed_stop2: {signal: "controller.u[0]", reduce: max_abs, from: 73, until: 79.7}
-  max_speed_stop3: {signal: "controller.u[0]", reduce: max_abs, from: 143, until: 159.7}
-  e_xy_at_release1: {signal: "tracking.e_xy[0]", reduce: max, from: 39.9, until: 40.1}
-  e_xy_at_release3: {signal: "tracking.e_xy[0]", reduce: max, from: 159.9, until: 160.1}
+  # The robot during the stops and the error they leave. A stop's hand acts a reaction delay (at most 1 s in the
+  # robustness campaign) after the paper's time: the windows start 1 s + 3 s to settle after it and end before the
+  # earliest release; the error at a release is the largest up to the latest one (1 s + the 0.2 s grip).
+  max_speed_stop1: {signal: "controller.u[0]", reduce: max_abs, from: 29, until: 39.7}
+  max_speed_stop2: {signal: "controller.u[0]", reduce: max_abs, from: 74, until: 79.7}
+  max_speed_stop3: {signal: "controller.u[0]", reduce: max_abs, from: 144, until: 159.7}
+  automatic_share_stop1: {signal: "controller.weights[0]", reduce: max, from: 29, until: 39.7}   # e^(-V_hx)
+  automatic_share_stop2: {signal: "controller.weights[0]", reduce: max, from: 74, until: 79.7}
+  automatic_share_stop3: {signal: "controller.weights[0]", reduce: max, from: 144, until: 159.7}
+  e_xy_at_release1: {signal: "tracking.e_xy[0]", reduce: max, from: 39.9, until: 41.2}
+  e_xy_at_release3: {signal: "tracking.e_xy[0]", reduce: max, from: 159.9, until: 161.2}
+  # the shortcuts come after the first release, not before
+  row_crossings_before_release1: {signal: "rows.crossings[0]", reduce: max, until: 40}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
 plots:
   - file: exp1a.png
-    title: "Experiment 1A: shared control without time scaling, operator stops 25-40 s, 70-80 s, 140-160 s"
+    title: "Experiment 1A: shared control without time scaling, operator stops for 15 s at 25 s, 10 s at 70 s, 20 s at 140 s"
     panels:
       - title: a) Reference and actual trajectories
         xy: true
