@@ -26,7 +26,6 @@ pass:
   - row_crossings_before_release1 == 0 # after a release, not before
 worst: {max_speed_stop1: highest, e_xy_at_release1: lowest, row_crossings: lowest}
 worst_count: 5
-keep_logs: 1
 plots:
   - {histogram: row_crossings}
   - {histogram: max_speed_stop3}
