@@ -367,7 +367,7 @@ TEST(Experiments, Exp2aWithTheOperatorModelPassesObs2AndObs3OnTheRight) {
 TEST(Experiments, ObstacleDeadAheadInAnAisleDoesNotDeadlock) {
   const Experiment e =
       run_experiment("exp1b",
-                     {"clock.duration=60", "operator.timeline=[]", "obstacles.static=[[10, 0, 0.6]]",
+                     {"clock.duration=60", "operator.intents=[]", "obstacles.static=[[10, 0, 0.6]]",
                       "controller/cbf.enabled=true", "controller/cbf.K=1.0", "controller/cbf.C=0.2",
                       "controller/cbf.k_cbf=4.0", "controller/cbf.r_max=0.5", "controller/cbf.rate_fraction=0.8"},
                      "dead_ahead");
