@@ -1,3 +1,9 @@
 # Scenario tests of the paper's experiments: the real graphs/exp*.yaml files, run as `trellis run` runs them
 # (runtime/run.h: run_simulation), and the paper's claims asserted on their logs and metrics.
 trellis_test(experiment_tests SOURCES experiments_test.cpp LIBS trellis_runtime trellis_blocks LABELS experiments)
+
+# Exp 1A and 1B over the operator's delay, the tracker's gains and the remnant's seed: the shipped robustness
+# campaigns run small through the CLI, every run passing every claim.
+trellis_test(experiment_robustness_exp1_tests SOURCES robustness_exp1_test.cpp LABELS experiments)
+target_compile_definitions(experiment_robustness_exp1_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
+add_dependencies(experiment_robustness_exp1_tests trellis)
