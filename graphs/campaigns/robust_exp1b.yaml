@@ -18,7 +18,7 @@ pass:
   - max_speed_stop2 < 0.1
   - max_speed_stop3 < 0.1
   # With the operator in command (e^(-V_hx) ~ 0): at most a tenth of the surge is the automatic controller's. The
-  # scenario test's 0.05 (at Table III's k_x = 0.6: 0.005) fails in 3 of 100 runs, all with k_x < 0.425: with the
+  # scenario test's 0.05 (at Table III's k_x = 0.6: 0.005) fails in 3 of 100 runs, all with k_x <= 0.431: with the
   # reference waiting about 3.4 m ahead, the automatic surge is about k_x times that error, and a smaller one is
   # nearer the stick at rest (docs/robustness-exp1.md).
   - automatic_share_stop1 < 0.1
