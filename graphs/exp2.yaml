@@ -1,9 +1,9 @@
 # Experiment 2 (Sec. VI-A4, Fig. 11): shared control (39) without the CBF (cbf.enabled: false; B, I, J are still
 # computed and logged), lambda scaling (c = 0.7) and time scaling on, the field obstacle set (orchards/lido.yaml):
 # the moving obstacle (from (5, 0) along +X at 0.35 m/s, met first), Obs1 (10, 2.8), Obs2 (-1.2, 3.8) in the near
-# headland turn, Obs3 (10, 7.7). Nothing automatic avoids them: the scripted operator steers around each one with
-# the stick, passing every obstacle on its right (roll to the right, r_joy < 0, against the automatic yaw that pulls
-# back to the path, as in Fig. 11).
+# headland turn, Obs3 (10, 7.7). Nothing automatic avoids them: the operator (hmi.operator_model) steers round each
+# one with the stick, on the side with more room, the right-side passes with a roll to the right (r_joy < 0)
+# against the automatic yaw that pulls back to the path, as in Fig. 11.
 #   trellis run graphs/exp2.yaml -o out/exp2
 name: exp2
 description: Exp 2 - shared control without CBF; the operator steers around the static and moving obstacles.
@@ -17,29 +17,37 @@ blocks:
   stick:
     type: hmi.stick
   operator:
-    type: hmi.scripted_operator
+    type: hmi.operator_model
     params:
-      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0): roll
-      # away, roll back, hold a slight roll while passing, then release. Each obstacle on the side with more room
-      # (the paper does not say which side the operator took). Found by a search over the segment times and
-      # positions (docs/paper.md, "Experiments", X3).
-      timeline:
-        # moving obstacle (aisle centre, 0.35 m/s ahead): overtaken on its right (y < 0)
-        - {t_start: 10.95, t_end: 13.12, pitch: 0.402, roll: -0.229, grip: 1}
-        - {t_start: 13.12, t_end: 14.0, pitch: 0.402, roll: 0.39, grip: 1}
-        - {t_start: 14.0, t_end: 15.0, pitch: 0.402, roll: -0.059, grip: 1}
-        # Obs1 (10, 2.8), 0.1 m to the robot's right: passed on its left (y < 2.2)
-        - {t_start: 60.95, t_end: 62.98, pitch: 0.451, roll: 0.219, grip: 1}
-        - {t_start: 62.98, t_end: 63.85, pitch: 0.451, roll: -0.26, grip: 1}
-        - {t_start: 63.85, t_end: 67.72, pitch: 0.451, roll: -0.023, grip: 1}
-        # Obs2 (-1.2, 3.8), inside the near turn: passed on its left, outside the turn
-        - {t_start: 79.73, t_end: 82.4, pitch: 0.431, roll: 0.17, grip: 1}
-        - {t_start: 82.4, t_end: 84.09, pitch: 0.431, roll: -0.198, grip: 1}
-        - {t_start: 84.09, t_end: 87.93, pitch: 0.431, roll: -0.054, grip: 1}
-        # Obs3 (10, 7.7), 0.4 m to the robot's left: passed on its right (y > 8.3)
-        - {t_start: 155.23, t_end: 157.35, pitch: 0.429, roll: -0.183, grip: 1}
-        - {t_start: 157.35, t_end: 158.19, pitch: 0.429, roll: 0.247, grip: 1}
-        - {t_start: 158.19, t_end: 160.75, pitch: 0.429, roll: -0.047, grip: 1}
+      # The paper's operator steered by sight (Sec. VI-A4: "the operator steers around the static and moving
+      # obstacles"; Fig. 11: "the operator's roll to the right, against the automatic yaw"). The paper names no
+      # sides; each obstacle is taken on the side with more room. Side: the robot's, in its direction of travel
+      # (right: the obstacle stays on the robot's left). docs/operator-model.md; docs/paper.md, "Exp 2".
+      reaction_delay: 0.25
+      remnant: 0.05                  # Levison's remnant; the graph's seed draws it
+      intents:
+        # "The moving obstacle ... overtaken" (met first, aisle 1, both going +X): within 3.5 m of it, overtake it
+        # on its right, 0.3 m beyond its safe circle, at 0.6 m/s (it does 0.35 m/s); let go once it is abeam.
+        - {do: pass, when: near, obstacle: Moving, within: 3.5, side: right, margin: 0.3, speed: 0.6}
+        # Obs1, 0.1 m to the robot's right in aisle 2 (going -X): once in that aisle (Obs1 is 2.8 m from aisle 1's
+        # centre), within 4 m of it, slow to 0.3 m/s and pass it on its left (the wider side), 0.3 m beyond its
+        # safe circle (the 0.6 m to the tree line with the cone 0.25 m nearer it), then back onto the aisle's
+        # centre. Slow, because a 1 s reaction delay at 0.3 m/s is 0.3 m of travel.
+        - {do: release, when: region, x_min: 0, x_max: 30, y_min: 1.6, y_max: 3.8}
+        - {do: pass, when: near, obstacle: Obs1, within: 4.0, side: left, margin: 0.3, speed: 0.3}
+        - {do: follow, x: 0, y: 2.7, heading: 3.14159, speed: 0.5, duration: 4}
+        # Obs2, inside the near headland turn: within 2.5 m of it, go round the outside of the turn, a right turn
+        # at 1.6 m round the cone (1 m beyond its safe circle, for a cone up to 0.35 m off), until heading along
+        # the next aisle (+X); then onto that aisle's centre.
+        - {do: shortcut, when: near, obstacle: Obs2, within: 2.5, x: -1.2, y: 3.8, side: right, margin: 1.6,
+           speed: 0.6, heading: 0}
+        - {do: follow, x: 0, y: 5.4, heading: 0, speed: 0.6, duration: 3}
+        # Obs3, 0.4 m to the robot's left in aisle 4 (going -X): once in that aisle (Obs3 is 2.3 m from aisle 3's
+        # centre), within 4 m of it, slow to 0.3 m/s and pass it on its right (the wider side), 0.4 m beyond its
+        # safe circle, then back onto the aisle's centre.
+        - {do: release, when: region, x_min: 0, x_max: 30, y_min: 7.3, y_max: 9.2}
+        - {do: pass, when: near, obstacle: Obs3, within: 4.0, side: right, margin: 0.4, speed: 0.3}
+        - {do: follow, x: 0, y: 8.1, heading: 3.14159, speed: 0.5, duration: 4}
   obstacles:                   # slots 0-2: Obs1, Obs2, Obs3 (the scene's static cones); 3: the moving obstacle
     type: world.obstacles
     params:
@@ -70,12 +78,21 @@ blocks:
     type: monitor.obstacle_distance
   limits:
     type: monitor.limits
+  # Each obstacle's closest approach (clearance, side) for the claims as metrics (graphs/campaigns/robust_exp2.yaml).
+  pass_moving: {type: monitor.closest_pass, params: {obstacle: Moving}}
+  pass_obs1: {type: monitor.closest_pass, params: {obstacle: Obs1}}
+  pass_obs2: {type: monitor.closest_pass, params: {obstacle: Obs2}}
+  pass_obs3: {type: monitor.closest_pass, params: {obstacle: Obs3}}
 wires:
-  - robot.pose -> controller.pose, rows.pose
-  - obstacles.obstacles -> controller.obstacles, clearance.obstacles
+  - robot.pose -> controller.pose, rows.pose, pass_moving.pose, pass_obs1.pose, pass_obs2.pose, pass_obs3.pose
+  - obstacles.obstacles -> controller.obstacles, clearance.obstacles, pass_moving.obstacles, pass_obs1.obstacles,
+      pass_obs2.obstacles, pass_obs3.obstacles
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
   - robot.pose[0:2] -> tracking.position, clearance.position
   - controller.pose_d[0:2] -> tracking.reference
@@ -87,7 +104,7 @@ log:
             controller.V, controller.lambda_active, controller.epsilon, controller.time_scale_active,
             controller.pose_d, controller.B, controller.I, controller.J, controller.cbf_active, obstacles.obstacles,
             tracking.e_xy, rows.clearance, rows.crossings, clearance.clearance, clearance.dis2obs, clearance.nearest,
-            controller.finished]
+            controller.finished, operator.intent]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
@@ -103,6 +120,15 @@ metrics:
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
+  # The closest approach to each obstacle: clearance to its safe circle [m] and side (+1: passed on its right).
+  moving_clearance: {signal: "pass_moving.clearance[0]", reduce: last}
+  moving_side: {signal: "pass_moving.side[0]", reduce: last}
+  obs1_clearance: {signal: "pass_obs1.clearance[0]", reduce: last}
+  obs1_side: {signal: "pass_obs1.side[0]", reduce: last}
+  obs2_clearance: {signal: "pass_obs2.clearance[0]", reduce: last}
+  obs2_side: {signal: "pass_obs2.side[0]", reduce: last}
+  obs3_clearance: {signal: "pass_obs3.clearance[0]", reduce: last}
+  obs3_side: {signal: "pass_obs3.side[0]", reduce: last}
 plots:
   - file: exp2.png
     title: "Experiment 2: shared control without CBF; the operator steers around every obstacle"
