@@ -3,7 +3,7 @@
 # along +X, same direction as the robot), Obs1 (27, 1.8) in the first far turn, moving obstacle 2 (from (-10, 2.6)
 # at 1.0 m/s towards the robot, starting at 38 s), then Obs2 (-1.2, 3.8) and Obs3 (10, 7.7).
 # The CBF avoids moving obstacle 1, Obs1 and moving obstacle 2 on its own, to the left (its default side); the
-# operator forces the avoidances of Obs2 and Obs3 to the right with the stick's roll (scripted below), against
+# operator forces the avoidances of Obs2 and Obs3 to the right with the stick's roll (hmi.operator_model), against
 # the CBF's left turn (r_joy < 0 while r_m > 0, as in Fig. 12).
 # This is the README's main simulation (scripts/main.sh runs it by default).
 #   trellis run graphs/exp2a.yaml -o out/exp2a
@@ -19,25 +19,30 @@ blocks:
   stick:
     type: hmi.stick
   operator:
-    type: hmi.scripted_operator
+    type: hmi.operator_model
     params:
-      # Both axes held (pitch, roll normalised; full pitch = 1.5 m/s, full roll = 2 rad/s, right roll < 0). The
-      # sequences were found by a search over the segment times and positions (docs/paper.md, "Experiments", X3).
-      timeline:
-        # Obs2 (-1.2, 3.8), inside the near headland turn, passed on its right, between its safe circle and the
-        # last tree of the middle line (0, 4.05): slow down (pitch 0.12, about 0.2 m/s), pivot right, pivot left
-        # (a small lane shift towards the tree end), creep west, then a tight right turn around the tree end.
-        - {t_start: 77.0, t_end: 85.24, pitch: 0.12, roll: 0.0, grip: 1}
-        - {t_start: 85.24, t_end: 87.37, pitch: 0.0, roll: -0.4, grip: 1}
-        - {t_start: 87.37, t_end: 87.47, pitch: 0.12, roll: 0.094, grip: 1}
-        - {t_start: 87.47, t_end: 89.85, pitch: 0.0, roll: 0.4, grip: 1}
-        - {t_start: 89.85, t_end: 94.49, pitch: 0.12, roll: 0.084, grip: 1}
-        - {t_start: 94.49, t_end: 101.73, pitch: 0.12, roll: -0.163, grip: 1}
-        # Obs3 (10, 7.7), 0.4 m to the robot's left in the fourth aisle, passed on its right (towards y = 9.45):
-        # roll right, roll back, hold a slight right roll while passing, at about 0.6 m/s (pitch 0.42).
-        - {t_start: 166.62, t_end: 168.52, pitch: 0.42, roll: -0.2, grip: 1}
-        - {t_start: 168.52, t_end: 169.45, pitch: 0.42, roll: 0.247, grip: 1}
-        - {t_start: 169.45, t_end: 171.53, pitch: 0.42, roll: -0.061, grip: 1}
+      # Sec. VI-A5: "the operator forced the avoidance of Obs2 and Obs3 to the right" (Fig. 12: the roll to the
+      # right, r_joy < 0, against the CBF's left turn, r_m > 0). Side: the robot's, in its direction of travel
+      # (right: the obstacle stays on the robot's left). docs/operator-model.md; docs/paper.md, "Exp 2A".
+      reaction_delay: 0.25
+      remnant: 0.05                  # Levison's remnant; the graph's seed draws it
+      intents:
+        # Obs2 on its right, inside the near headland turn: the gap between its safe circle and the last tree of
+        # the middle line (0, 4.05) is 0.63 m (0.35 m with the cone 0.25 m nearer along and across). Within 3 m of
+        # Obs2, drive slowly (0.2 m/s) round the row end, a right turn at 0.3 m round the tree end, until heading
+        # along the next aisle. A human sees the gap and drives round the row end, not round the cone (a pass
+        # aimed at the cone's tangent would go through the tree end).
+        - {do: shortcut, when: near, obstacle: Obs2, within: 3.0, x: 0, y: 4.05, side: right, margin: 0.3,
+           speed: 0.2, heading: 0}
+        # Then onto the next aisle's centre (y = 5.4, heading +X), and let go.
+        - {do: follow, x: 0, y: 5.4, heading: 0, speed: 0.5, duration: 3}
+        # Obs3 on its right, 0.4 m to the robot's left in aisle 4 (going -X): once in that aisle (Obs3 is 2.3 m
+        # from aisle 3's centre), within 4 m of it, slow to 0.3 m/s and pass it on its right, 0.4 m beyond its
+        # safe circle, then back onto the aisle's centre. Slow, because a 1 s reaction delay at 0.3 m/s is 0.3 m
+        # of travel.
+        - {do: release, when: region, x_min: 0, x_max: 30, y_min: 7.3, y_max: 9.2}
+        - {do: pass, when: near, obstacle: Obs3, within: 4.0, side: right, margin: 0.4, speed: 0.3}
+        - {do: follow, x: 0, y: 8.1, heading: 3.14159, speed: 0.5, duration: 4}
   obstacles:                   # slots 0-2: Obs1, Obs2, Obs3 (the scene's static cones); 3: Moving1; 4: Moving2
     type: world.obstacles
     params:
@@ -72,12 +77,23 @@ blocks:
     type: monitor.obstacle_distance
   limits:
     type: monitor.limits
+  # Each obstacle's closest approach (clearance, side) for the claims as metrics (graphs/campaigns/robust_exp2a.yaml).
+  pass_moving1: {type: monitor.closest_pass, params: {obstacle: Moving1}}
+  pass_obs1: {type: monitor.closest_pass, params: {obstacle: Obs1}}
+  pass_moving2: {type: monitor.closest_pass, params: {obstacle: Moving2}}
+  pass_obs2: {type: monitor.closest_pass, params: {obstacle: Obs2}}
+  pass_obs3: {type: monitor.closest_pass, params: {obstacle: Obs3}}
 wires:
-  - robot.pose -> controller.pose, rows.pose
-  - obstacles.obstacles -> controller.obstacles, clearance.obstacles
+  - robot.pose -> controller.pose, rows.pose, pass_moving1.pose, pass_obs1.pose, pass_moving2.pose, pass_obs2.pose,
+      pass_obs3.pose
+  - obstacles.obstacles -> controller.obstacles, clearance.obstacles, pass_moving1.obstacles, pass_obs1.obstacles,
+      pass_moving2.obstacles, pass_obs2.obstacles, pass_obs3.obstacles
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
+  - robot.pose -> operator.pose
+  - obstacles.obstacles -> operator.obstacles
+  - stick.stick -> operator.stick
   - controller.u -> robot.u, limits.u
   - robot.pose[0:2] -> tracking.position, clearance.position
   - controller.pose_d[0:2] -> tracking.reference
@@ -89,7 +105,7 @@ log:
             controller.V, controller.lambda_active, controller.epsilon, controller.time_scale_active,
             controller.pose_d, controller.B, controller.I, controller.J, controller.cbf_active, obstacles.obstacles,
             tracking.e_xy, rows.clearance, rows.crossings, clearance.clearance, clearance.dis2obs, clearance.nearest,
-            controller.finished]
+            controller.finished, operator.intent]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
@@ -105,6 +121,18 @@ metrics:
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
+  # The closest approach to each obstacle: clearance to its safe circle [m] and side (+1: passed on its right).
+  moving1_clearance: {signal: "pass_moving1.clearance[0]", reduce: last}
+  moving1_side: {signal: "pass_moving1.side[0]", reduce: last}
+  obs1_clearance: {signal: "pass_obs1.clearance[0]", reduce: last}
+  obs1_side: {signal: "pass_obs1.side[0]", reduce: last}
+  moving2_clearance: {signal: "pass_moving2.clearance[0]", reduce: last}
+  obs2_clearance: {signal: "pass_obs2.clearance[0]", reduce: last}
+  obs2_side: {signal: "pass_obs2.side[0]", reduce: last}
+  obs3_clearance: {signal: "pass_obs3.clearance[0]", reduce: last}
+  obs3_side: {signal: "pass_obs3.side[0]", reduce: last}
+  # The hand on the stick before the last automatic encounter (moving obstacle 2, met at about 60 s).
+  hand_before_70s: {signal: "operator.hand[0]", reduce: max, until: 70}
 plots:
   - file: exp2a.png
     title: "Experiment 2A: shared control with CBF, two moving obstacles; Obs2 and Obs3 to the right by hand"

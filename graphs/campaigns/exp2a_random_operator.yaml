@@ -1,31 +1,48 @@
 # Campaign (b): Exp 2A's scene (graphs/exp2a.yaml: shared control with CBF, two moving obstacles) with the
-# scripted avoidances replaced by three random operator interventions: in each of three windows of the run the
-# hand takes the stick for 2 to 10 s at a random pitch (forward speed) and roll (turn), both axes held. The
-# interventions are not aimed at the obstacles: this is an operator who acts without regard for them, and the
-# campaign measures what the CBF and the blend keep safe under such input. docs/campaigns.md.
+# operator model's intents replaced by three random ones, one in each of three windows of the run: the issue 13
+# "random operator". Each is a slow (pitch held, roll left to the force feedback), a follow (both axes: a random
+# aisle's centre line, either direction) or a pass (both axes: a random obstacle, on a random side, with a random
+# margin), started at a random time, for a random duration (a pass lasts until its obstacle is abeam) at a random
+# speed. The interventions are not aimed at the situation: this is an operator nobody scripted, and the campaign
+# measures what the CBF and the blend keep safe under such input. docs/campaigns.md.
 #   trellis sweep graphs/campaigns/exp2a_random_operator.yaml
 name: exp2a_random_operator
 graph: ../exp2a.yaml
 seed: 2002
 samples: 200
 set:
-  operator.timeline:
-    - {t_start: 20, t_end: 25, pitch: 0, roll: 0, grip: 1}
-    - {t_start: 110, t_end: 115, pitch: 0, roll: 0, grip: 1}
-    - {t_start: 200, t_end: 205, pitch: 0, roll: 0, grip: 1}
+  operator.intents:
+    - {do: slow, when: time, at: 20, duration: 5, speed: 0.5, obstacle: Obs1}
+    - {do: slow, when: time, at: 110, duration: 5, speed: 0.5, obstacle: Obs2}
+    - {do: slow, when: time, at: 200, duration: 5, speed: 0.5, obstacle: Obs3}
 vary:
-  operator.timeline[0].t_start: {uniform: [10, 85]}
-  operator.timeline[0].t_end: {relative_to: "operator.timeline[0].t_start", offset: {uniform: [2, 10]}}
-  operator.timeline[0].pitch: {uniform: [0, 0.7]}
-  operator.timeline[0].roll: {uniform: [-0.6, 0.6]}
-  operator.timeline[1].t_start: {uniform: [100, 175]}
-  operator.timeline[1].t_end: {relative_to: "operator.timeline[1].t_start", offset: {uniform: [2, 10]}}
-  operator.timeline[1].pitch: {uniform: [0, 0.7]}
-  operator.timeline[1].roll: {uniform: [-0.6, 0.6]}
-  operator.timeline[2].t_start: {uniform: [190, 265]}
-  operator.timeline[2].t_end: {relative_to: "operator.timeline[2].t_start", offset: {uniform: [2, 10]}}
-  operator.timeline[2].pitch: {uniform: [0, 0.7]}
-  operator.timeline[2].roll: {uniform: [-0.6, 0.6]}
+  operator.intents[0].do: {choice: [slow, follow, pass]}
+  operator.intents[0].at: {uniform: [10, 85]}
+  operator.intents[0].duration: {uniform: [2, 10]}
+  operator.intents[0].speed: {uniform: [0, 1.0]}
+  operator.intents[0].side: {choice: [left, right]}
+  operator.intents[0].margin: {uniform: [0, 1]}
+  operator.intents[0].obstacle: {choice: [Obs1, Obs2, Obs3, Moving1, Moving2]}
+  operator.intents[0].y: {choice: [0, 2.7, 5.4, 8.1]}
+  operator.intents[0].heading: {choice: [0, 3.14159]}
+  operator.intents[1].do: {choice: [slow, follow, pass]}
+  operator.intents[1].at: {uniform: [100, 175]}
+  operator.intents[1].duration: {uniform: [2, 10]}
+  operator.intents[1].speed: {uniform: [0, 1.0]}
+  operator.intents[1].side: {choice: [left, right]}
+  operator.intents[1].margin: {uniform: [0, 1]}
+  operator.intents[1].obstacle: {choice: [Obs1, Obs2, Obs3, Moving1, Moving2]}
+  operator.intents[1].y: {choice: [0, 2.7, 5.4, 8.1]}
+  operator.intents[1].heading: {choice: [0, 3.14159]}
+  operator.intents[2].do: {choice: [slow, follow, pass]}
+  operator.intents[2].at: {uniform: [190, 265]}
+  operator.intents[2].duration: {uniform: [2, 10]}
+  operator.intents[2].speed: {uniform: [0, 1.0]}
+  operator.intents[2].side: {choice: [left, right]}
+  operator.intents[2].margin: {uniform: [0, 1]}
+  operator.intents[2].obstacle: {choice: [Obs1, Obs2, Obs3, Moving1, Moving2]}
+  operator.intents[2].y: {choice: [0, 2.7, 5.4, 8.1]}
+  operator.intents[2].heading: {choice: [0, 3.14159]}
 pass:
   - min_obstacle_clearance >= 0
   - row_crossings == 0
@@ -38,4 +55,4 @@ plots:
   - {histogram: min_obstacle_clearance}
   - {cdf: min_obstacle_clearance}
   - {histogram: max_abs_u}
-  - {scatter: ["operator.timeline[1].roll", min_obstacle_clearance], file: scatter_roll2_clearance.png}
+  - {scatter: ["operator.intents[1].speed", min_obstacle_clearance], file: scatter_speed2_clearance.png}

@@ -20,6 +20,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/compiled_graph.h"
@@ -195,6 +196,18 @@ bool roll_opposes_automatic_turn(const Log& L, double from, double until) {
   }));
 }
 
+// The log's times while the operator model's intent `index` is active (operator.intent = [index, 1]): the first
+// and the last; NaN when it never is.
+std::pair<double, double> intent_window(const Log& L, int index) {
+  double from = NAN, until = NAN;
+  L.each(0, 1e9, [&](std::size_t i) {
+    if (L["operator.intent[0]"][i] != index || L["operator.intent[1]"][i] != 1.0) return;
+    if (std::isnan(from)) from = L.t()[i];
+    until = L.t()[i];
+  });
+  return {from, until};
+}
+
 // The serpentine's end (lido_serpentine.csv): (0, 8.1).
 void expect_completed(const Experiment& e, const char* what) {
   EXPECT_GT(e.metric("finished_s"), 0.0) << what << ": the reference never reached its end";
@@ -277,7 +290,8 @@ TEST(Experiments, OperatorHoldingTheStickAtRestStopsTheRobot) {
             2.0);  // at most the hand's compliance, about 0.07 m/s
 }
 
-// Exp 2 (Fig. 11): no CBF; the operator steers around every obstacle.
+// Exp 2 (Fig. 11): no CBF; the operator (hmi.operator_model) steers around every obstacle. Each obstacle's
+// closest approach is the graph's own metric (monitor.closest_pass: clearance, side +1 = passed on its right).
 TEST(Experiments, Exp2TheOperatorSteersAroundEveryObstacleWithoutTheCbf) {
   const Experiment e = run_experiment("exp2");
   const Log& L = e.L();
@@ -285,22 +299,20 @@ TEST(Experiments, Exp2TheOperatorSteersAroundEveryObstacleWithoutTheCbf) {
   EXPECT_EQ(L.max_abs("controller/cbf.u_o[0]"), 0.0);
   EXPECT_EQ(L.max_abs("controller/cbf.u_o[1]"), 0.0);
   EXPECT_GE(e.metric("min_obstacle_clearance"), 0.0);
-  struct Case {
-    const char* name;
-    int slot;
-    double from, until;
-    int side;
-  };
-  for (const Case& c : {Case{"moving obstacle", 3, 5, 35, +1}, Case{"Obs1", 0, 55, 75, -1},
-                        Case{"Obs2", 1, 75, 100, -1}, Case{"Obs3", 2, 150, 170, +1}}) {
-    const Pass p = closest_pass(L, c.slot, c.from, c.until);
-    EXPECT_GE(p.clearance, 0.0) << c.name;
-    EXPECT_LT(p.clearance, 1.0) << c.name << ": not an encounter";
-    EXPECT_EQ(p.side, c.side) << c.name;
+  for (const auto& [name, side] : {std::pair{"moving", +1}, std::pair{"obs1", -1}, std::pair{"obs2", -1},
+                                   std::pair{"obs3", +1}}) {
+    const std::string n = name;
+    EXPECT_GE(e.metric(n + "_clearance"), 0.0) << n;
+    EXPECT_LT(e.metric(n + "_clearance"), 1.0) << n << ": not an encounter";
+    EXPECT_EQ(e.metric(n + "_side"), side) << n;
   }
-  // The right-side passes show the operator's roll against the automatic turn (Fig. 11).
-  EXPECT_TRUE(roll_opposes_automatic_turn(L, 10, 16)) << "moving obstacle";
-  EXPECT_TRUE(roll_opposes_automatic_turn(L, 155, 161)) << "Obs3";
+  // The right-side passes (intents 0 and 8) show the operator's roll against the automatic turn (Fig. 11), while
+  // the pass is held (its active window, and the reaction delay after it).
+  for (const auto& [name, intent] : {std::pair{"moving obstacle", 0}, std::pair{"Obs3", 8}}) {
+    const auto [from, until] = intent_window(L, intent);
+    ASSERT_FALSE(std::isnan(from)) << name << ": the pass never started";
+    EXPECT_TRUE(roll_opposes_automatic_turn(L, from, until + 0.3)) << name;
+  }
   EXPECT_EQ(e.metric("row_crossings"), 0.0);
   expect_completed(e, "exp2");
 }
@@ -331,35 +343,23 @@ TEST(Experiments, Exp2aCbfAvoidancesKeepClearanceAndTheOperatorPassesObs2AndObs3
   EXPECT_EQ(closest_pass(L, 0, 35, 50).side, -1) << "Obs1";
   // Moving obstacle 2 comes head-on at 1 m/s: the CBF backs the robot off and its turn reverses (D6), so the
   // robot ends up on the obstacle's other side (docs/paper.md, "Experiments", Exp 2A). Only the clearance is
-  // claimed. Manual: Obs2 and Obs3 on their right, against the CBF's left turn.
-  for (const Case& c : {Case{"Obs2", 1, 75, 105}, Case{"Obs3", 2, 160, 180}}) {
-    const Pass p = closest_pass(L, c.slot, c.from, c.until);
-    EXPECT_EQ(p.side, +1) << c.name << " passed on the left";
-    EXPECT_GE(p.clearance, 0.0) << c.name;
-    EXPECT_GT(L.max("operator.hand[2]", p.t - 8, p.t + 1), 0.0) << c.name << ": not the operator's pass";
-  }
-  EXPECT_TRUE(roll_opposes_automatic_turn(L, 166, 172)) << "Obs3";
-  EXPECT_EQ(e.metric("row_crossings"), 0.0);
-  expect_completed(e, "exp2a");
-}
-
-// Exp 2A with hmi.operator_model in place of the scripted timeline (graphs/examples/exp2a_operator_model.yaml,
-// docs/operator-model.md): the operator's intents pass Obs2 (a shortcut round the row end) and Obs3 on their
-// right, while the CBF still takes the other three; clearances >= 0, no tree-row crossing, finished.
-TEST(Experiments, Exp2aWithTheOperatorModelPassesObs2AndObs3OnTheRight) {
-  const Experiment e = run_experiment("examples/exp2a_operator_model");
-  const Log& L = e.L();
-  EXPECT_GE(e.metric("min_obstacle_clearance"), 0.0);
-  EXPECT_EQ(e.metric("row_crossings"), 0.0);
-  for (const auto& [name, slot, from, until] :
-       {std::tuple{"Obs2", 1, 75.0, 105.0}, std::tuple{"Obs3", 2, 140.0, 170.0}}) {
-    const Pass p = closest_pass(L, slot, from, until);
+  // claimed. Manual (hmi.operator_model): Obs2 (intent 0, the turn round the row end) and Obs3 (intent 3, the pass)
+  // on their right, against the CBF's left turn, with the operator's grip on the roll.
+  for (const auto& [name, slot, intent] : {std::tuple{"Obs2", 1, 0}, std::tuple{"Obs3", 2, 3}}) {
+    const auto [from, until] = intent_window(L, intent);
+    ASSERT_FALSE(std::isnan(from)) << name << ": the operator's intent never started";
+    const Pass p = closest_pass(L, slot, from, until + 2);
     EXPECT_EQ(p.side, +1) << name << " passed on the left";
     EXPECT_GE(p.clearance, 0.0) << name;
-    EXPECT_GT(L.max("operator.hand[2]", p.t - 3, p.t + 0.5), 0.0) << name << ": not the operator's pass";
+    EXPECT_GT(L.max("operator.hand[2]", p.t - 1, p.t), 0.0) << name << ": not the operator's pass";
+    const std::string n = slot == 1 ? "obs2" : "obs3";  // the graph's metrics, over the whole run
+    EXPECT_EQ(e.metric(n + "_side"), 1.0) << name;
+    EXPECT_GE(e.metric(n + "_clearance"), 0.0) << name;
   }
-  EXPECT_EQ(L.max("operator.hand[0]", 0, 70), 0.0);  // the automatic encounters without a hand on the stick
-  expect_completed(e, "exp2a_operator_model");
+  const auto [obs3_from, obs3_until] = intent_window(L, 3);
+  EXPECT_TRUE(roll_opposes_automatic_turn(L, obs3_from, obs3_until + 0.3)) << "Obs3";
+  EXPECT_EQ(e.metric("row_crossings"), 0.0);
+  expect_completed(e, "exp2a");
 }
 
 // An obstacle dead ahead in an aisle does not deadlock the CBF with the experiments' tuning: the robot gets past
