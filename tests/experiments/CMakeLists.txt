@@ -1,3 +1,7 @@
 # Scenario tests of the paper's experiments: the real graphs/exp*.yaml files, run as `trellis run` runs them
 # (runtime/run.h: run_simulation), and the paper's claims asserted on their logs and metrics.
 trellis_test(experiment_tests SOURCES experiments_test.cpp LIBS trellis_runtime trellis_blocks LABELS experiments)
+# Small versions of the robustness campaigns (graphs/campaigns/robust_exp*.yaml) through the CLI.
+trellis_test(robust_experiment_tests SOURCES robust_exp2_test.cpp LABELS experiments)
+target_compile_definitions(robust_experiment_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
+add_dependencies(robust_experiment_tests trellis)

@@ -1,0 +1,73 @@
+// Robustness of Exp 2 and Exp 2A (issue 13): a small version of each campaign graphs/campaigns/robust_exp2*.yaml
+// (the operator's reaction delay 0.1-1.0 s, the tracker's gains +-30 %, every obstacle +-0.25 m, the remnant's
+// seed, all drawn at once), run through the CLI as a user runs it, and every run must keep every claim of the
+// experiment's test (the campaign's pass: predicates: clearances, avoidance sides, no tree-row crossing,
+// finished). Intents that hold only at one tuned point fail here. docs/robustness-exp2.md, -exp2a.md.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result shell(const std::string& command) {
+  Result r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs the first `samples` runs of graphs/campaigns/<name>.yaml and expects every run completed and no predicate
+// failed in any of them (summary.json's "any_predicate" count), naming the failing predicates otherwise.
+void expect_every_run_keeps_the_claims(const std::string& name, int samples) {
+  const fs::path dir = fs::temp_directory_path() / ("trellis_robust_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Result r = shell(std::string(TRELLIS_CLI) + " sweep graphs/campaigns/" + name + ".yaml -q --jobs 2 --samples " +
+                         std::to_string(samples) + " -o " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = read(dir / "summary.json");
+  const std::string n = std::to_string(samples);
+  EXPECT_NE(summary.find("\"completed\": " + n + ","), std::string::npos) << summary.substr(0, 300);
+  const auto any = summary.find("\"any_predicate\": {\"failures\": 0,");
+  std::string failing;  // the predicates with failures, for the message
+  std::istringstream lines(summary);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("\"predicate\"") != std::string::npos && line.find("\"failures\": 0,") == std::string::npos)
+      failing += line + "\n";
+  EXPECT_NE(any, std::string::npos) << name << ": runs broke a claim:\n" << failing << "(runs.csv in " << dir << ")";
+  if (any != std::string::npos) fs::remove_all(dir);
+}
+
+TEST(RobustExperiments, Exp2KeepsItsClaimsOverDelaysGainsObstaclePlacesAndSeeds) {
+  expect_every_run_keeps_the_claims("robust_exp2", 24);
+}
+
+TEST(RobustExperiments, Exp2aKeepsItsClaimsOverDelaysGainsObstaclePlacesAndSeeds) {
+  expect_every_run_keeps_the_claims("robust_exp2a", 24);
+}
+
+}  // namespace
