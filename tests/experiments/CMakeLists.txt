@@ -7,3 +7,8 @@ trellis_test(experiment_tests SOURCES experiments_test.cpp LIBS trellis_runtime 
 trellis_test(experiment_robustness_exp1_tests SOURCES robustness_exp1_test.cpp LABELS experiments)
 target_compile_definitions(experiment_robustness_exp1_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(experiment_robustness_exp1_tests trellis)
+
+# Small versions of the robustness campaigns (graphs/campaigns/robust_exp*.yaml) through the CLI.
+trellis_test(robust_experiment_tests SOURCES robust_exp2_test.cpp LABELS experiments)
+target_compile_definitions(robust_experiment_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
+add_dependencies(robust_experiment_tests trellis)
