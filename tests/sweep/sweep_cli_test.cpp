@@ -217,18 +217,21 @@ TEST(Sweep, ShardsMergeIntoTheSameTable) {
 
 TEST(Sweep, RunsThatFailAreRecordedAndTheCampaignGoesOn) {
   const std::string dir = fresh_dir("timeouts");
-  // A wall-time limit no run can meet: every run is stopped and recorded as failed, and the campaign completes.
+  // A wall-time limit no run can meet: runs of 3,000 simulated seconds (600,000 ticks, seconds of wall time at
+  // least) against 0.3 s. Every run is stopped and recorded as failed, and the campaign completes. (A limit of
+  // microseconds would not do: on a loaded machine the parent may see a short run's whole row before it looks
+  // at the clock, and a run that finished is rightly recorded as completed.)
   const std::string file = dir + ".yaml";
-  std::ofstream(file) << read(kCampaign) << "run_timeout: 0.000001\n";
+  std::ofstream(file) << read(kCampaign) << "run_timeout: 0.3\n";
   std::string text = read(file);
   text.replace(text.find("../../../graphs/exp7.yaml"), 25, fs::absolute("graphs/exp7.yaml").string());
   std::ofstream(file) << text;
-  const Result r = trellis("sweep " + file + " --jobs 2 -o " + dir);
+  const Result r = trellis("sweep " + file + " --jobs 2 --set clock.duration=3000 -o " + dir);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("12 runs (0 completed, 12 failed)"), std::string::npos) << r.output;
   const auto rows = lines_of(dir + "/runs.csv");
   ASSERT_EQ(rows.size(), 13u);
-  EXPECT_NE(rows[5].find(",failed,timed out: still running after"), std::string::npos) << rows[5];
+  EXPECT_NE(rows[5].find(",failed,timed out: still running after 0.3"), std::string::npos) << rows[5];
   EXPECT_NE(read(dir + "/summary.json").find("\"failed\": 12,"), std::string::npos);
 }
 
