@@ -14,32 +14,16 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/shell_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = trellis::testing::ShellResult;
 
-Result shell(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+Result shell(const std::string& command) { return trellis::testing::run_shell(command); }
+std::string read(const fs::path& p) { return trellis::testing::read_text(p.string()); }
 
 // Runs the first `samples` runs of graphs/campaigns/<name>.yaml and expects every run completed and no predicate
 // failed in any of them (summary.json's "any_predicate" count), naming the failing predicates otherwise.

@@ -15,32 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/shell_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = trellis::testing::ShellResult;
 
-Result trellis(const std::string& arguments) {
-  Result r;
-  FILE* pipe = popen((std::string(TRELLIS_CLI) + " " + arguments + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+Result trellis(const std::string& arguments) { return trellis::testing::run_shell(std::string(TRELLIS_CLI) + " " + arguments); }
+std::string read(const fs::path& path) { return trellis::testing::read_text(path.string()); }
 
 // The number after `"key": ` in a line of summary.json (-1 when the line has no such key).
 long field(const std::string& line, const std::string& key) {

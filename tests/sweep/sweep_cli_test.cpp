@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+
+#include "tests/support/shell_command.h"
 #include <tuple>
 
 extern char** environ;
@@ -24,21 +26,10 @@ namespace fs = std::filesystem;
 
 const char* kCampaign = "tests/sweep/campaigns/small_exp7.yaml";
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = trellis::testing::ShellResult;
+using trellis::testing::run_shell;
 
-Result shell(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+Result shell(const std::string& command) { return run_shell(command); }
 
 Result trellis(const std::string& arguments) { return shell(std::string(TRELLIS_CLI) + " " + arguments); }
 
@@ -76,12 +67,7 @@ std::vector<std::string> table_without_wall_time(const std::string& dir) {
   return rows;
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const std::string& path) { return trellis::testing::read_text(path); }
 
 // The reference: the small campaign with one worker process, computed once.
 const std::vector<std::string>& reference_table() {
