@@ -16,6 +16,7 @@
 #include "runtime/run.h"
 #include "runtime/simulator.h"
 #include "runtime/solver_names.h"
+#include "tests/runtime/solver_test_graphs.h"
 
 namespace trellis {
 namespace {
@@ -90,19 +91,7 @@ INSTANTIATE_TEST_SUITE_P(EveryTable, ErkTable,
                          [](const ::testing::TestParamInfo<const char*>& table) { return std::string(table.param); });
 
 TEST(ErkSolver, AgreesWithATightCvodeOnASmoothlyVaryingCommand) {
-  const char* graph = R"(
-clock: {base_period: 0.01, duration: 30}
-solver: {type: cvode, rtol: 1.0e-11, atol: 1.0e-13}
-blocks:
-  surge: {type: sources.sine, sample_time: continuous, params: {amplitude: [0.5], frequency: [0.05], bias: [1.0]}}
-  turn: {type: sources.sine, sample_time: continuous, params: {amplitude: [0.4], frequency: [0.03]}}
-  command: {type: math.mux, params: {widths: [1, 1]}}
-  robot: {type: plant.unicycle}
-wires:
-  - surge.y -> command.u1
-  - turn.y -> command.u2
-  - command.y -> robot.u
-)";
+  const char* graph = trellis::testing::kSmoothlyVaryingCommandGraph;
   auto cvode = compile_text(graph);
   auto erk = compile_text(graph, {"solver.type=erk", "solver.rtol=1e-6", "solver.atol=1e-8"});
   run_to_end(*cvode);

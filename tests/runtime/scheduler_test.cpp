@@ -11,6 +11,7 @@
 #include "runtime/compiled_graph.h"
 #include "runtime/run.h"
 #include "runtime/simulator.h"
+#include "tests/runtime/solver_test_graphs.h"
 
 namespace trellis {
 namespace {
@@ -77,19 +78,7 @@ TEST(Solver, Rk4FollowsTheAnalyticCircle) {
 }
 
 TEST(Solver, Rk4AndCvodeAgreeOnASmoothlyVaryingCommand) {
-  const char* graph = R"(
-clock: {base_period: 0.01, duration: 30}
-solver: {type: cvode, rtol: 1.0e-11, atol: 1.0e-13}
-blocks:
-  surge: {type: sources.sine, sample_time: continuous, params: {amplitude: [0.5], frequency: [0.05], bias: [1.0]}}
-  turn: {type: sources.sine, sample_time: continuous, params: {amplitude: [0.4], frequency: [0.03]}}
-  command: {type: math.mux, params: {widths: [1, 1]}}
-  robot: {type: plant.unicycle}
-wires:
-  - surge.y -> command.u1
-  - turn.y -> command.u2
-  - command.y -> robot.u
-)";
+  const char* graph = trellis::testing::kSmoothlyVaryingCommandGraph;
   auto cvode = compile_text(graph);
   LoadOptions o;
   o.sets = {"solver.type=rk4"};
