@@ -237,6 +237,26 @@ TEST(OperatorModelGraphs, ShortcutTurnsRoundTheCornerIntoTheNextAisle) {
   EXPECT_EQ(trace.back().index, 2);
 }
 
+TEST(OperatorModelGraphs, GotoSteersStraightAtAPointAndAtANamedObstacle) {
+  // From the origin heading +X: a goto of the point (4, 3) for 6 s at 0.5 m/s turns towards it and drives at it.
+  const auto at_point = run(stick_world("[{do: goto, x: 4, y: 3, speed: 0.5, duration: 6}]", 6));
+  const Sample& end = at_point.back();
+  const double bearing = std::atan2(3.0 - end.y, 4.0 - end.x);
+  EXPECT_NEAR(laws::wrap_angle(end.psi - bearing), 0.0, 0.1);  // heading at the point
+  EXPECT_GT(end.y, 0.8);                                        // and gone towards it
+  EXPECT_LT(std::hypot(4.0 - end.x, 3.0 - end.y), 5.0 - 1.5);
+  // Aimed at the cone (8, 0) from (0, 3) heading +X (released, the robot would pass 3 m beside it): it drives
+  // into the safe circle, which nothing here keeps it out of.
+  std::string yaml = stick_world("[{do: goto, obstacle: Cone, speed: 0.8, duration: 20}]", 14);
+  yaml.replace(yaml.find("initial_pose: [0, 0, 0]"), 23, "initial_pose: [0, 3, 0]");
+  const auto at_cone = run(yaml);
+  double nearest = 1e9;
+  for (const Sample& s : at_cone) nearest = std::min(nearest, distance_to_cone(s));
+  EXPECT_LT(nearest, 0.3);
+  EXPECT_NE(refusal("{intents: [{do: goto, x: 1}]}").find("intents[0].duration: a follow, stop, slow or goto needs"),
+            std::string::npos);
+}
+
 TEST(OperatorModelGraphs, UnknownObstacleNameIsRefusedWithTheRecordsThereAre) {
   try {
     compile_inline(stick_world("[{do: pass, obstacle: Cone9}]", 1));

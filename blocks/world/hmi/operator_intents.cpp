@@ -17,6 +17,7 @@ IntentKind kind_of(const std::string& s) {
   if (s == "stop") return IntentKind::stop;
   if (s == "slow") return IntentKind::slow;
   if (s == "shortcut") return IntentKind::shortcut;
+  if (s == "goto") return IntentKind::go_to;
   return IntentKind::release;
 }
 
@@ -36,9 +37,10 @@ StartKind start_of(const std::string& s) {
 ParamSpec intents_param() {
   return param::table(
       "intents",
-      {param::choice("do", "release", {"follow", "pass", "stop", "slow", "shortcut", "release"},
+      {param::choice("do", "release", {"follow", "pass", "stop", "slow", "shortcut", "goto", "release"},
                      "follow a line (an aisle); pass an obstacle; stop (stick held at rest); slow (pitch held); "
-                     "shortcut round a corner into the next aisle; release the stick")
+                     "shortcut round a corner into the next aisle; goto: steer straight at a point or an "
+                     "obstacle's centre; release the stick")
            .required(),
        param::choice("when", "after", {"after", "time", "region", "near"},
                      "start: when the previous intent is done; at a time; when the robot enters a region; when the "
@@ -48,7 +50,8 @@ ParamSpec intents_param() {
        param::real("x_max", 0.0, "m", "when: region, the box's upper x"),
        param::real("y_min", 0.0, "m", "when: region, the box's lower y"),
        param::real("y_max", 0.0, "m", "when: region, the box's upper y"),
-       param::text("obstacle", "", "pass: the obstacle's record name (Obs2); when: near, the obstacle watched"),
+       param::text("obstacle", "", "pass: the obstacle's record name (Obs2); goto: the obstacle aimed at (instead of x, y); "
+                   "when: near, the obstacle watched"),
        param::real("within", 3.0, "m", "when: near, the distance between the robot's and the obstacle's centres")
            .in(Interval::above(0)),
        param::choice("side", "right", {"left", "right"},
@@ -57,11 +60,12 @@ ParamSpec intents_param() {
        param::real("margin", 0.2, "m",
                    "pass: clearance beyond the obstacle's safe circle; shortcut: radius of the turn round the corner")
            .in(Interval::at_least(0)),
-       param::real("speed", 0.5, "m/s", "follow, pass, slow, shortcut: the surge the pitch asks for")
+       param::real("speed", 0.5, "m/s", "follow, pass, slow, shortcut, goto: the surge the pitch asks for")
            .in(Interval::at_least(0)),
-       param::real("duration", 0.0, "s", "follow, stop, slow, release: how long").in(Interval::at_least(0)),
-       param::real("x", 0.0, "m", "follow: a point of the line; shortcut: the corner (row end, gap) turned round"),
-       param::real("y", 0.0, "m", "follow: a point of the line (an aisle's centre); shortcut: the corner"),
+       param::real("duration", 0.0, "s", "follow, stop, slow, goto, release: how long").in(Interval::at_least(0)),
+       param::real("x", 0.0, "m",
+                   "follow: a point of the line; shortcut: the corner (row end, gap) turned round; goto: the aim"),
+       param::real("y", 0.0, "m", "follow: a point of the line (an aisle's centre); shortcut: the corner; goto: the aim"),
        param::real("heading", 0.0, "rad", "follow: the line's direction; shortcut: the new aisle's direction")
            .in(Interval::closed(-4, 4))},
       "the operator's intents, executed in order");
@@ -93,15 +97,16 @@ std::vector<Intent> read_intents(const TableRows& rows, const OperatorParams& op
       refuse(i, "obstacle", std::string(n.kind == IntentKind::pass ? "a pass" : "a start 'near'") +
                                 " needs the record name of an obstacle (Obs1, Moving2, ...)");
     const bool moves = n.kind == IntentKind::follow || n.kind == IntentKind::pass || n.kind == IntentKind::slow ||
-                       n.kind == IntentKind::shortcut;
+                       n.kind == IntentKind::shortcut || n.kind == IntentKind::go_to;
     if (moves && n.speed > op.full_pitch_speed)
       refuse(i, "speed", "expected a speed in [0, " + std::to_string(op.full_pitch_speed) +
                              "] m/s (full_pitch_speed: a full pitch), found " + std::to_string(n.speed));
     if (n.kind == IntentKind::shortcut && !(n.margin > 0.0))
       refuse(i, "margin", "a shortcut's margin is the radius of its turn and must be above 0");
-    if ((n.kind == IntentKind::follow || n.kind == IntentKind::stop || n.kind == IntentKind::slow) &&
+    if ((n.kind == IntentKind::follow || n.kind == IntentKind::stop || n.kind == IntentKind::slow ||
+         n.kind == IntentKind::go_to) &&
         !(n.duration > 0.0))
-      refuse(i, "duration", "a follow, stop or slow needs a duration above 0 s");
+      refuse(i, "duration", "a follow, stop, slow or goto needs a duration above 0 s");
     intents.push_back(std::move(n));
   }
   return intents;
@@ -142,6 +147,11 @@ HandCommand intent_command(const Intent& n, const Seen& s, const OperatorParams&
       return {1.0, pitch, 1.0,
               steer(orbit_heading(at, n.point, n.margin, n.side, op.look_ahead),
                     orbit_yaw_rate(n.speed, n.margin, n.side))};
+    case IntentKind::go_to: {
+      // At the named obstacle's centre while it is there, else at (x, y): straight at it, whatever is in between.
+      const Point2 aim = !n.obstacle.empty() && s.r_safe > 0.0 ? s.obstacle : n.point;
+      return {1.0, pitch, 1.0, steer(std::atan2(aim.y - at.y, aim.x - at.x), 0.0)};
+    }
     case IntentKind::stop: return {1.0, 0.0, 1.0, 0.0};
     case IntentKind::slow: return {1.0, pitch, 0.0, 0.0};
     case IntentKind::release: return {};

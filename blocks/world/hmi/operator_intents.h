@@ -13,7 +13,7 @@
 
 namespace trellis::laws {
 
-enum class IntentKind { follow, pass, stop, slow, shortcut, release };
+enum class IntentKind { follow, pass, stop, slow, shortcut, go_to, release };
 enum class StartKind { after, time, region, near };
 
 struct Intent {
@@ -21,13 +21,13 @@ struct Intent {
   StartKind start = StartKind::after;
   double at = 0.0;                                   // start: time [s]
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;  // start: region [m]
-  std::string obstacle;                              // pass: whom; start near: whom
+  std::string obstacle;                              // pass, goto: whom; start near: whom
   double within = 0.0;                               // start near: centre distance [m]
   int side = 1;                                      // +1 right, -1 left
   double margin = 0.0;                               // pass: beyond the safe circle; shortcut: turn radius [m]
-  double speed = 0.0;                                // follow, pass, slow, shortcut [m/s]
-  double duration = 0.0;                             // follow, stop, slow, release [s]
-  Point2 point;                                      // follow: on the line; shortcut: the corner turned round
+  double speed = 0.0;                                // follow, pass, slow, shortcut, goto [m/s]
+  double duration = 0.0;                             // follow, stop, slow, goto, release [s]
+  Point2 point;                                      // follow: on the line; shortcut: the corner; goto: the aim
   double heading = 0.0;                              // follow: the line's direction; shortcut: the new aisle's [rad]
 };
 
