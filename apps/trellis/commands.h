@@ -33,6 +33,7 @@ struct Options {
   bool resume = false;
   int shard_index = 0, shard_count = 1;
   std::int64_t samples = 0;  // 0: the campaign file's
+  std::string graph;         // "": the campaign file's base graph
 };
 
 int run_command(const Options& options);

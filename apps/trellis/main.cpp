@@ -32,12 +32,14 @@ void usage(std::FILE* to) {
       "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
       "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
       "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
-      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [--samples N] [--set ...] [-q]\n"
+      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [--samples N] [--graph G]\n"
+      "                [--set ...] [-q]\n"
       "      a campaign: the campaign's base graph run with parameters from grids and distributions, in N worker\n"
       "      processes (default: one per core; under mpirun, across the MPI job); writes DIR/runs.csv (a row per\n"
       "      run, appended as it finishes), summary.json, the campaign's figures (DIR defaults to out/<campaign>).\n"
       "      --resume continues an interrupted campaign; --shard I/N runs only the runs k with k % N == I;\n"
-      "      --samples replaces the file's samples, --set and -p apply to every run (all part of the campaign)\n"
+      "      --samples replaces the file's samples, --graph its base graph (a variant: another controller, the\n"
+      "      same draws), --set and -p apply to every run (all part of the campaign)\n"
       "  trellis sweep merge CAMPAIGN.yaml SHARD_DIR... -o DIR   one campaign from its shards (docs/campaigns.md)\n"
       "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
       "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
@@ -154,6 +156,10 @@ int main(int argc, char** argv) {
       const char* v = value(a.c_str());
       if (!v) return kUsage;
       if (!read_sweep_option(a == "-j" ? "--jobs" : a, v, options)) return kInvalidValue;
+    } else if (a == "--graph") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      options.graph = v;
     } else if (a == "--resume") {
       options.resume = true;
     } else if (a == "--lock-memory") {

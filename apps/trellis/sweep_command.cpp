@@ -59,7 +59,7 @@ std::string hex(std::uint64_t v) {
 
 std::optional<Campaign> load(const std::string& file, const Options& o, bool quiet, int& status) {
   try {
-    Campaign c = load_campaign(file, CampaignOptions{o.load.override_files, o.load.sets, o.samples});
+    Campaign c = load_campaign(file, CampaignOptions{o.load.override_files, o.load.sets, o.samples, o.graph});
     if (!quiet)
       for (const std::string& w : c.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     return c;

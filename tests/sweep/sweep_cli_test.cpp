@@ -121,6 +121,37 @@ TEST(Sweep, TheWorstRunIsReproducedByItsCommand) {
       << value << "\n" << read(run_dir + "/metrics.json");
 }
 
+// --graph runs the campaign's draws on another graph (a variant: another controller on the same scene): the same
+// runs, seeds and values, the variant's metrics, and the variant in the summary and the reproducing commands.
+TEST(Sweep, TheGraphOptionRunsTheSameDrawsOnAVariant) {
+  const std::string variant = fresh_dir("variant") + ".yaml";
+  // exp7 with a wind ten times stronger: the same parameters, other results.
+  std::ofstream(variant) << "base: " << fs::absolute("graphs/exp7.yaml").string() << "\n"
+                         << "blocks:\n  disturbance: {type: world.disturbance, params: {C_d: 1.0}}\n";
+  const std::string dir = fresh_dir("on_variant");
+  const Result r = trellis(std::string("sweep ") + kCampaign + " -q --jobs 2 --graph " + variant + " -o " + dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<std::string> rows = table_without_wall_time(dir);
+  const std::vector<std::string>& reference = reference_table();
+  ASSERT_EQ(rows.size(), reference.size());
+  EXPECT_EQ(rows[0], reference[0]);
+  // run, seed and the three varied values (the first five columns) as on the campaign's own graph; the metrics not.
+  auto values = [](const std::string& row) {
+    std::size_t at = 0;
+    for (int i = 0; i < 5; ++i) at = row.find(',', at) + 1;
+    return std::make_pair(row.substr(0, at), row.substr(at));
+  };
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(values(rows[i]).first, values(reference[i]).first) << i;
+    EXPECT_NE(values(rows[i]).second, values(reference[i]).second) << i;
+  }
+  const std::string summary = read(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"graph\": \"" + variant + "\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"command\": \"trellis run " + variant), std::string::npos) << summary;
+  // A resumption with the campaign's own graph is another campaign, refused.
+  EXPECT_EQ(trellis(std::string("sweep ") + kCampaign + " -q --resume -o " + dir).status, 2);
+}
+
 // Starts a sweep in the background; returns its pid.
 pid_t spawn_sweep(const std::string& dir, const std::string& extra) {
   const std::string command = std::string("exec ") + TRELLIS_CLI + " sweep " + kCampaign + " -q --jobs 1 -o " + dir + " " + extra +

@@ -99,11 +99,13 @@ struct Campaign {
 };
 
 // What the command line adds to a campaign file: -p files and --set overrides for every run (after the file's),
-// and --samples in place of the file's `samples` (to try a campaign small first). Part of the fingerprint.
+// --samples in place of the file's `samples` (to try a campaign small first), and --graph in place of the file's
+// base graph (a variant of it: another controller on the same scene, with the same draws). Part of the fingerprint.
 struct CampaignOptions {
   std::vector<std::string> param_files;
   std::vector<std::string> sets;
   std::int64_t samples = 0;  // 0: the file's
+  std::string graph;         // "": the file's; else as given (relative to the working directory)
 };
 
 // Reads and checks a campaign file: its keys, the distributions, that the base graph loads and compiles with

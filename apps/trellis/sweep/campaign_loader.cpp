@@ -547,6 +547,7 @@ Campaign load_campaign(const std::string& path, const CampaignOptions& options) 
   c.param_files.insert(c.param_files.end(), options.param_files.begin(), options.param_files.end());
   c.sets.insert(c.sets.end(), options.sets.begin(), options.sets.end());
   if (options.samples > 0) c.samples = options.samples;
+  if (!options.graph.empty()) c.graph = options.graph;
   if (c.run_count() > kMaxRuns || c.run_count() <= 0) {
     sink.error({path, 0, 0}, "the campaign has more than " + std::to_string(kMaxRuns) + " runs (samples times the grid sizes)");
     sink.throw_if_any();
