@@ -1,0 +1,13 @@
+# Family (b) of the safety campaigns with the paper's NMPC baseline (Sec. IV-E, its obstacle constraints (46)) as
+# the automatic controller in place of the Lyapunov tracker and the CBF: exp2a_cbf.yaml with the one-line swap of
+# docs/nmpc.md (graphs/exp4.yaml does the same to Exp 2). The CBF block stays disabled, for its logged outputs.
+#   trellis sweep graphs/campaigns/safety_exp2a_operator.yaml --graph graphs/campaigns/safety/exp2a_nmpc.yaml -o DIR
+base: exp2a_cbf.yaml
+name: safety_exp2a_nmpc
+blocks:
+  controller:
+    include: ../../subsystems/nmpc_shared_controller.yaml
+    params:
+      tracker/reference.file: ../../orchards/lido_serpentine.csv
+      tracker/nmpc.enforce_time_budget: false
+      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left, enabled: false}
