@@ -5,26 +5,30 @@
 # (straight at a random obstacle's centre); in windows 1 and 3 a goto aimed at a random point of a random tree row;
 # each at a random start, speed (up to a full pitch's 1.5 m/s) and duration. The base graph (safety/exp2a_cbf.yaml:
 # the paper's CBF as shipped, with the campaign's monitors) is one of three controllers on the same draws; --graph
-# picks the controller (docs/campaigns.md, "Safety campaigns"):
+# picks the controller (docs/campaigns.md, "Safety campaigns"). The mission is the first 66.5 m of Exp 2A's (past
+# Moving1, Obs1, Moving2 and Obs2; not Obs3) in 150 s, for the campaign's cost (safety/exp2a_segment.yaml); the
+# operator's windows lie in it (the robot's tree rows under the gotos: y = -1.35 .. 9.45, x in [0, 25]).
 #   trellis sweep graphs/campaigns/safety_exp2a_operator.yaml --jobs 2 -o DIR_CBF
 #   trellis sweep graphs/campaigns/safety_exp2a_operator.yaml --graph graphs/campaigns/safety/exp2a_filter.yaml -o DIR_FILTER
 #   trellis sweep graphs/campaigns/safety_exp2a_operator.yaml --graph graphs/campaigns/safety/exp2a_nmpc.yaml -o DIR_NMPC
 # Predicates and their reading as in safety_exp7_field.yaml.
 name: safety_exp2a_operator
 graph: safety/exp2a_cbf.yaml
+params: [safety/exp2a_segment.yaml]   # the first 66.5 m of the mission (all but Obs3) in 150 s: half the cost
 seed: 14002
 samples: 10000
 set:
-  solver.type: erk                 # ARKODE's explicit Runge-Kutta: half CVODE's cost here, same question
+  solver.type: erk                 # ARKODE's explicit Runge-Kutta: half CVODE's cost; not rk4, whose fixed 10 ms step is
+                                   # unstable on the stick's stiff end stop (a full pitch), giving NaN
   operator.intents:
-    - {do: slow, when: time, at: 20, duration: 5, speed: 0.5, obstacle: Obs1}
-    - {do: goto, when: time, at: 80, duration: 5, speed: 0.5, x: 10, y: 1.35}
-    - {do: slow, when: time, at: 150, duration: 5, speed: 0.5, obstacle: Obs2}
-    - {do: goto, when: time, at: 220, duration: 5, speed: 0.5, x: 10, y: 6.75}
+    - {do: slow, when: time, at: 10, duration: 5, speed: 0.5, obstacle: Obs1}
+    - {do: goto, when: time, at: 40, duration: 5, speed: 0.5, x: 10, y: 1.35}
+    - {do: slow, when: time, at: 70, duration: 5, speed: 0.5, obstacle: Obs2}
+    - {do: goto, when: time, at: 110, duration: 5, speed: 0.5, x: 10, y: 4.05}
 vary:
   # window 0: an intent about the scene, or straight at an obstacle
   operator.intents[0].do: {choice: [slow, follow, pass, goto]}
-  operator.intents[0].at: {uniform: [10, 65]}
+  operator.intents[0].at: {uniform: [5, 30]}
   operator.intents[0].duration: {uniform: [2, 10]}
   operator.intents[0].speed: {uniform: [0, 1.5]}
   operator.intents[0].side: {choice: [left, right]}
@@ -32,15 +36,15 @@ vary:
   operator.intents[0].obstacle: {choice: [Obs1, Obs2, Obs3, Moving1, Moving2]}
   operator.intents[0].y: {choice: [0, 2.7, 5.4, 8.1]}
   operator.intents[0].heading: {choice: [0, 3.14159]}
-  # window 1: straight at a point of a tree row (the scene's lines y = -1.35 .. 9.45, x in [0, 25])
-  operator.intents[1].at: {uniform: [75, 140]}
+  # window 1: straight at a point of a tree row
+  operator.intents[1].at: {uniform: [35, 60]}
   operator.intents[1].duration: {uniform: [2, 10]}
   operator.intents[1].speed: {uniform: [0, 1.5]}
   operator.intents[1].x: {uniform: [0, 25]}
   operator.intents[1].y: {choice: [-1.35, 1.35, 4.05, 6.75, 9.45]}
   # window 2: an intent about the scene, or straight at an obstacle
   operator.intents[2].do: {choice: [slow, follow, pass, goto]}
-  operator.intents[2].at: {uniform: [150, 205]}
+  operator.intents[2].at: {uniform: [65, 95]}
   operator.intents[2].duration: {uniform: [2, 10]}
   operator.intents[2].speed: {uniform: [0, 1.5]}
   operator.intents[2].side: {choice: [left, right]}
@@ -48,8 +52,8 @@ vary:
   operator.intents[2].obstacle: {choice: [Obs1, Obs2, Obs3, Moving1, Moving2]}
   operator.intents[2].y: {choice: [0, 2.7, 5.4, 8.1]}
   operator.intents[2].heading: {choice: [0, 3.14159]}
-  # window 3: straight at a point of a tree row (the scene's lines y = -1.35 .. 9.45, x in [0, 25])
-  operator.intents[3].at: {uniform: [215, 280]}
+  # window 3: straight at a point of a tree row
+  operator.intents[3].at: {uniform: [100, 130]}
   operator.intents[3].duration: {uniform: [2, 10]}
   operator.intents[3].speed: {uniform: [0, 1.5]}
   operator.intents[3].x: {uniform: [0, 25]}

@@ -15,7 +15,9 @@ graph: safety/exp7_cbf.yaml
 seed: 14007
 samples: 10000
 set:
-  solver.type: erk                 # ARKODE's explicit Runge-Kutta: half CVODE's cost here, same question
+  solver.type: rk4                 # one classic RK4 step per 10 ms tick: the plant's input is held over the tick; the
+                                   # metrics agree with CVODE's to 1e-7 m at a third of ERK's cost (the released stick
+                                   # never reaches its stiff end stop here, on which this step would be unstable)
 vary:
   # Obs1 anywhere along the second aisle's straight part, up to 0.4 m either side of its centre line y = -2.7
   # (the scene: (10, -2.8)); as graphs/campaigns/exp7_field_jitter.yaml.
