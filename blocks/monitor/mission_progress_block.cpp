@@ -76,10 +76,13 @@ class MissionProgressBlock final : public Block {
                                     "the verdict if the run ended now: 1 unfinished with a passage, 0 finished, NaN "
                                     "without a passage (a no-passage scenario: not a feasible mission)");
     d.may_be_nan(unfinished_feasible_);
-    no_passage_ = d.output("no_passage", 1, "1 while unfinished and blocked (the run counted apart if it ends so)");
+    no_passage_ = d.output("no_passage", 1,
+                           "1 when the scenario has no passage: an obstacle standing still on the path leaves none "
+                           "(static_block), or unfinished and blocked now");
     no_passage_moving_ = d.output("no_passage_moving", 1,
                                   "while no_passage: 1 if the executed command is above stop_speed or stop_yaw_rate, "
                                   "0 stopped; NaN otherwise");
+    static_block_ = d.output("static_block", 1, "1 while an obstacle standing still on the path leaves no passage");
     d.may_be_nan(no_passage_moving_);
     d.discrete_states(kStates);
     d.sample_time(SampleTime::periodic(Rational::make(1, 20)));
@@ -88,12 +91,14 @@ class MissionProgressBlock final : public Block {
   void initialize() override {
     discrete_state().setZero();
     circles_.reserve(static_cast<std::size_t>(width(obstacles_) / 5));
+    circle_slots_.reserve(circles_.capacity());
     out(progress_)[0] = 0.0;
     out(blocked_)[0] = 0.0;
     out(stalled_)[0] = 0.0;
     out(unfinished_feasible_)[0] = 1.0;
     out(no_passage_)[0] = 0.0;
     out(no_passage_moving_)[0] = std::numeric_limits<double>::quiet_NaN();
+    out(static_block_)[0] = 0.0;
   }
 
   void output(const Tick& tick) override {
@@ -107,6 +112,8 @@ class MissionProgressBlock final : public Block {
     progress_now_ = at.allFinite() ? std::fmax(before, here.s) : before;
     finished_now_ = x[kFinished] != 0.0 || in_scalar(finished_) != 0.0;
     blocked_now_ = !finished_now_ && blocked_at(at);
+    static_block_now_ = static_obstacle_blocks_the_path();
+    const bool no_passage = static_block_now_ || blocked_now_;
     const bool advanced = !started || progress_now_ >= x[kMarkProgress] + min_advance_;
     // The stall clock runs only while there is a passage and the mission is not done.
     restart_clock_ = advanced || blocked_now_ || finished_now_;
@@ -118,9 +125,10 @@ class MissionProgressBlock final : public Block {
     out(progress_)[0] = progress_now_;
     out(blocked_)[0] = blocked_now_ ? 1.0 : 0.0;
     out(stalled_)[0] = stalled ? 1.0 : 0.0;
-    out(unfinished_feasible_)[0] = finished_now_ ? 0.0 : blocked_now_ ? nan : 1.0;
-    out(no_passage_)[0] = blocked_now_ ? 1.0 : 0.0;
-    out(no_passage_moving_)[0] = blocked_now_ ? (stopped ? 0.0 : 1.0) : nan;
+    out(unfinished_feasible_)[0] = no_passage ? nan : finished_now_ ? 0.0 : 1.0;
+    out(no_passage_)[0] = no_passage ? 1.0 : 0.0;
+    out(no_passage_moving_)[0] = no_passage ? (stopped ? 0.0 : 1.0) : nan;
+    out(static_block_)[0] = static_block_now_ ? 1.0 : 0.0;
   }
 
   void update(const Tick& tick) override {
@@ -143,36 +151,64 @@ class MissionProgressBlock final : public Block {
   // safe circle comes within the footprint's width of the path ahead (progress .. progress + reach), i.e. the
   // robot cannot follow the path past it without going round it.
   bool blocked_at(const Eigen::Vector2d& at) {
-    const auto o = in(obstacles_);
-    circles_.clear();
-    for (Eigen::Index i = 0; i + 4 < o.size(); i += 5)
-      if (o[i + 4] > 0.0 && std::isfinite(o[i]) && std::isfinite(o[i + 1]) && std::isfinite(o[i + 4]))
-        circles_.push_back({{o[i], o[i + 1]}, o[i + 4]});
+    read_circles();
     for (std::size_t k = 0; k < circles_.size(); ++k) {
       const Circle& c = circles_[k];
       if ((c.centre - at).norm() - c.radius > reach_) continue;
-      const laws::PathPoint on_path = path_.nearest(c.centre, progress_now_, progress_now_ + reach_ + c.radius);
-      if (on_path.distance - c.radius >= width_) continue;
-      // The others, without the obstacle itself (swapped to the end of the list for the call).
-      std::swap(circles_[k], circles_.back());
-      const Circle self = circles_.back();
-      const auto others = std::span<const Circle>(circles_.data(), circles_.size() - 1);
-      const bool passage = laws::passage_exists(laws::passage_gaps(self, on_path.tangent, rows_, others, open_gap_), width_);
-      std::swap(circles_[k], circles_.back());
-      if (!passage) return true;
+      if (leaves_no_passage(k, path_.nearest(c.centre, progress_now_, progress_now_ + reach_ + c.radius))) return true;
     }
     return false;
+  }
+
+  // Whether an obstacle standing still (zero velocity) anywhere on the path leaves no passage: at the run's end,
+  // once every moving obstacle has started (they wait with zero velocity before), a scenario without a passage
+  // whatever the controller does; moving obstacles block only where and when they are (blocked_at()).
+  bool static_obstacle_blocks_the_path() {
+    read_circles();
+    const auto o = in(obstacles_);
+    for (std::size_t k = 0; k < circles_.size(); ++k) {
+      const Eigen::Index slot = circle_slots_[k];
+      if (o[5 * slot + 2] != 0.0 || o[5 * slot + 3] != 0.0) continue;
+      if (leaves_no_passage(k, path_.nearest(circles_[k].centre, 0.0, path_.length()))) return true;
+    }
+    return false;
+  }
+
+  // The present obstacles' safe circles, and their slots.
+  void read_circles() {
+    const auto o = in(obstacles_);
+    circles_.clear();
+    circle_slots_.clear();
+    for (Eigen::Index i = 0; i + 4 < o.size(); i += 5) {
+      if (o[i + 4] > 0.0 && std::isfinite(o[i]) && std::isfinite(o[i + 1]) && std::isfinite(o[i + 4])) {
+        circles_.push_back({{o[i], o[i + 1]}, o[i + 4]});
+        circle_slots_.push_back(i / 5);
+      }
+    }
+  }
+
+  // Whether circle k, on the way of the path at `on_path` (within the footprint's width of it), leaves no passage.
+  bool leaves_no_passage(std::size_t k, const laws::PathPoint& on_path) {
+    if (on_path.distance - circles_[k].radius >= width_) return false;  // not on the way
+    // The others, without the obstacle itself (swapped to the end of the list for the call).
+    std::swap(circles_[k], circles_.back());
+    const Circle self = circles_.back();
+    const auto others = std::span<const Circle>(circles_.data(), circles_.size() - 1);
+    const bool passage = laws::passage_exists(laws::passage_gaps(self, on_path.tangent, rows_, others, open_gap_), width_);
+    std::swap(circles_[k], circles_.back());
+    return !passage;
   }
 
   laws::MissionPath path_;
   std::vector<Segment> rows_;
   double width_, stall_time_, min_advance_, search_ahead_, reach_, open_gap_, stop_speed_, stop_yaw_rate_;
   std::vector<Circle> circles_;  // scratch, reserved in initialize()
+  std::vector<Eigen::Index> circle_slots_;
   // What output() found, for update() to keep.
   double progress_now_ = 0.0;
-  bool finished_now_ = false, blocked_now_ = false, restart_clock_ = true;
+  bool finished_now_ = false, blocked_now_ = false, static_block_now_ = false, restart_clock_ = true;
   InputPort pose_, obstacles_, finished_, u_;
-  OutputPort progress_, blocked_, stalled_, unfinished_feasible_, no_passage_, no_passage_moving_;
+  OutputPort progress_, blocked_, stalled_, unfinished_feasible_, no_passage_, no_passage_moving_, static_block_;
 };
 
 BlockType mission_progress_type() {
@@ -187,9 +223,11 @@ BlockType mission_progress_type() {
           "open_gap if none is nearer) at least the footprint's width. stalled: no advance of min_advance along the "
           "path for stall_time while not blocked and unfinished (the clock restarts while blocked). Verdicts, for "
           "metrics that reduce with last (the state at the run's end): unfinished_feasible (1 unfinished with a "
-          "passage, 0 finished, NaN blocked: a campaign predicate on it is evaluated on feasible runs only), "
-          "no_passage (1 blocked at the end: the scenario counted apart), no_passage_moving (NaN unless blocked; 1 "
-          "if the executed command is not stopped). Stalls: count_rising of stalled; their time: time_nonzero. "
+          "passage, 0 finished, NaN without a passage: a campaign predicate on it is evaluated on feasible runs "
+          "only), no_passage (1: the scenario counted apart; an obstacle standing still anywhere on the path leaves no "
+          "passage (static_block; at the run's end, once the moving obstacles have started, the same for every "
+          "controller), or the mission is unfinished and blocked, by a moving obstacle), no_passage_moving (NaN with a passage; 1 if the executed command is "
+          "not stopped). Stalls: count_rising of stalled; their time: time_nonzero. "
           "Sample time: 20 Hz by default. docs/campaigns.md, \"Safety campaigns\".",
           {param::path("reference", "", "waypoint CSV of the mission (the tracker's reference file); or waypoints"),
            param::matrix("waypoints", Eigen::MatrixXd(0, 2), "m", "the mission path inline, rows [x, y]")

@@ -133,6 +133,28 @@ TEST(MissionProgressBlock, ABlockedAisleIsNoStallButANoPassageScenarioThatMustEn
   EXPECT_EQ(m["blocked"], 0.0);
 }
 
+TEST(MissionProgressBlock, AStandingConeThatBlocksThePathAnywhereMakesANoPassageScenarioForEveryController) {
+  Monitor m;
+  // A cone on the aisle's centre 16 m ahead (out of reach): the scenario has no passage from the start, though the
+  // robot is not blocked yet; the verdicts hold even if a controller drives through it and finishes.
+  m.at(0.0, 4.0, {20, 0, 0, 0, 0.6}, 0.5);
+  EXPECT_EQ(m["static_block"], 1.0);
+  EXPECT_EQ(m["blocked"], 0.0);
+  EXPECT_EQ(m["no_passage"], 1.0);
+  EXPECT_TRUE(std::isnan(m["unfinished_feasible"]));
+  EXPECT_EQ(m["no_passage_moving"], 1.0);
+  m.at(0.05, 30.0, {20, 0, 0, 0, 0.6}, 0.0, 1.0);
+  EXPECT_EQ(m["no_passage"], 1.0);
+  EXPECT_TRUE(std::isnan(m["unfinished_feasible"]));
+  EXPECT_EQ(m["no_passage_moving"], 0.0);
+  // The same cone moving along the aisle blocks only where it is: no static block, a feasible scenario.
+  Monitor moving;
+  moving.at(0.0, 4.0, {20, 0, -0.3, 0, 0.6}, 0.5);
+  EXPECT_EQ(moving["static_block"], 0.0);
+  EXPECT_EQ(moving["no_passage"], 0.0);
+  EXPECT_EQ(moving["unfinished_feasible"], 1.0);
+}
+
 TEST(MissionProgressBlock, RefusesAPathGivenTwiceOrNotAtAll) {
   EXPECT_THROW(BlockHarness("monitor.mission_progress", "{}"), GraphError);
   EXPECT_THROW(BlockHarness("monitor.mission_progress", "{waypoints: [[0, 0], [1, 0]], reference: x.csv}"), GraphError);
