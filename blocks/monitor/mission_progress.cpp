@@ -56,11 +56,11 @@ PathPoint MissionPath::nearest(const Eigen::Vector2d& p, double s_from, double s
 }
 
 PassageGaps passage_gaps(const Circle& obstacle, const Eigen::Vector2d& tangent, std::span<const Segment> rows,
-                         std::span<const Circle> others, double open_gap) noexcept {
+                         std::span<const Circle> others, double half_width, double open_gap) noexcept {
   PassageGaps g{open_gap, open_gap};
   for (const Segment& row : rows) {
     const Eigen::Vector2d q = closest_point(obstacle.centre, row);
-    narrow(g, tangent, q - obstacle.centre, (q - obstacle.centre).norm() - obstacle.radius);
+    narrow(g, tangent, q - obstacle.centre, (q - obstacle.centre).norm() - obstacle.radius - half_width);
   }
   for (const Circle& o : others) {
     const Eigen::Vector2d to = o.centre - obstacle.centre;

@@ -6,10 +6,12 @@
 //   robot's centre, searched only on the part of the path within a window around the progress so far, so that a
 //   neighbouring aisle (the serpentine's next leg, 2.7 m across but 25 m or more further along) is never taken
 //   for progress.
-// - Passage beside an obstacle: on the left and on the right of the path's direction at the obstacle, the gap
-//   between its safe circle and the nearest other boundary on that side (a tree line's closest point, another
-//   obstacle's safe circle), at most `open_gap`. A passage exists when either gap is at least the footprint's
-//   width: the narrowest a 1 m x 1 m footprint needs, aligned with the way through.
+// - Passage beside an obstacle: on the left and on the right of the path's direction at the obstacle, the corridor
+//   left for the robot's centre between the obstacle's safe circle and the nearest other boundary on that side, at
+//   most `open_gap`. A safe circle already bounds the centre (its radius holds the robot's half-width), so another
+//   safe circle narrows the corridor by its own radius only; a tree line must stay clear of the footprint, so it
+//   narrows the corridor by the footprint's half-width too (the least the footprint needs, aligned with the way
+//   through). A passage exists when either corridor is at least `min_corridor` wide.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,18 +49,19 @@ struct Circle {
   double radius = 0.0;
 };
 
-// The free gaps beside one obstacle's safe circle, to the left and right of the direction `tangent` [m], each
-// at most open_gap (nothing nearer on that side).
+// The corridors for the robot's centre beside one obstacle's safe circle, to the left and right of the direction
+// `tangent` [m] (negative: none), each at most open_gap (nothing nearer on that side).
 struct PassageGaps {
   double left = 0.0, right = 0.0;
 };
-// `others` are the other obstacles' safe circles (the obstacle itself must not be among them); a boundary whose
-// nearest point lies exactly on the line through the centre along `tangent` narrows both sides.
+// `others` are the other obstacles' safe circles (the obstacle itself must not be among them); `half_width` is
+// the footprint's half-width, kept from the tree lines. A boundary whose nearest point lies exactly on the line
+// through the centre along `tangent` narrows both sides.
 PassageGaps passage_gaps(const Circle& obstacle, const Eigen::Vector2d& tangent, std::span<const Segment> rows,
-                         std::span<const Circle> others, double open_gap) noexcept;
+                         std::span<const Circle> others, double half_width, double open_gap) noexcept;
 
-inline bool passage_exists(const PassageGaps& g, double footprint_width) noexcept {
-  return g.left >= footprint_width || g.right >= footprint_width;
+inline bool passage_exists(const PassageGaps& g, double min_corridor) noexcept {
+  return g.left >= min_corridor || g.right >= min_corridor;
 }
 
 }  // namespace trellis::laws

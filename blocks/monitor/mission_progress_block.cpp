@@ -49,6 +49,7 @@ class MissionProgressBlock final : public Block {
   MissionProgressBlock(const Params& p, Declarations& d)
       : path_(mission_path(p)),
         width_(p.real("width")),
+        min_corridor_(p.real("min_corridor")),
         stall_time_(p.real("stall_time")),
         min_advance_(p.real("min_advance")),
         search_ahead_(p.real("search_ahead")),
@@ -147,9 +148,8 @@ class MissionProgressBlock final : public Block {
   static constexpr Eigen::Index kStarted = 0, kProgress = 1, kMarkProgress = 2, kMarkTime = 3, kFinished = 4,
                                  kStates = 5;
 
-  // Whether an obstacle within reach of the robot and on its way leaves no passage beside it. "On its way": its
-  // safe circle comes within the footprint's width of the path ahead (progress .. progress + reach), i.e. the
-  // robot cannot follow the path past it without going round it.
+  // Whether an obstacle within reach of the robot and on its way (on the path ahead: progress .. progress + reach)
+  // leaves no passage beside it.
   bool blocked_at(const Eigen::Vector2d& at) {
     read_circles();
     for (std::size_t k = 0; k < circles_.size(); ++k) {
@@ -187,21 +187,23 @@ class MissionProgressBlock final : public Block {
     }
   }
 
-  // Whether circle k, on the way of the path at `on_path` (within the footprint's width of it), leaves no passage.
+  // Whether circle k, on the way of the path at `on_path` (within the footprint's half-width of it: a robot on the
+  // path would touch it), leaves no passage.
   bool leaves_no_passage(std::size_t k, const laws::PathPoint& on_path) {
-    if (on_path.distance - circles_[k].radius >= width_) return false;  // not on the way
+    if (on_path.distance - circles_[k].radius >= 0.5 * width_) return false;  // not on the way
     // The others, without the obstacle itself (swapped to the end of the list for the call).
     std::swap(circles_[k], circles_.back());
     const Circle self = circles_.back();
     const auto others = std::span<const Circle>(circles_.data(), circles_.size() - 1);
-    const bool passage = laws::passage_exists(laws::passage_gaps(self, on_path.tangent, rows_, others, open_gap_), width_);
+    const bool passage = laws::passage_exists(
+        laws::passage_gaps(self, on_path.tangent, rows_, others, 0.5 * width_, open_gap_), min_corridor_);
     std::swap(circles_[k], circles_.back());
     return !passage;
   }
 
   laws::MissionPath path_;
   std::vector<Segment> rows_;
-  double width_, stall_time_, min_advance_, search_ahead_, reach_, open_gap_, stop_speed_, stop_yaw_rate_;
+  double width_, min_corridor_, stall_time_, min_advance_, search_ahead_, reach_, open_gap_, stop_speed_, stop_yaw_rate_;
   std::vector<Circle> circles_;  // scratch, reserved in initialize()
   std::vector<Eigen::Index> circle_slots_;
   // What output() found, for update() to keep.
@@ -217,10 +219,11 @@ BlockType mission_progress_type() {
           "progress: the largest arc length along the mission path (the reference's waypoint polyline) of the path "
           "point nearest to the robot's centre, searched from the progress so far to search_ahead beyond it (so a "
           "neighbouring aisle, further along the path, is never taken for progress). blocked: an obstacle whose safe "
-          "circle is within reach of the robot and within the footprint's width of the path ahead (up to reach "
-          "further) leaves no passage: on neither side of the path's direction at the obstacle is the gap between its "
-          "safe circle and the nearest other boundary on that side (a tree line's closest point, another safe circle; "
-          "open_gap if none is nearer) at least the footprint's width. stalled: no advance of min_advance along the "
+          "circle is within reach of the robot and within the footprint's half-width of the path ahead (up to reach "
+          "further) leaves no passage: on neither side of the path's direction at the obstacle is the corridor for the "
+          "robot's centre between its safe circle and the nearest other boundary on that side at least min_corridor "
+          "(a tree line's closest point less the footprint's half-width, another safe circle less its radius: a safe "
+          "circle bounds the centre and holds the robot's half-width already; open_gap if none is nearer). stalled: no advance of min_advance along the "
           "path for stall_time while not blocked and unfinished (the clock restarts while blocked). Verdicts, for "
           "metrics that reduce with last (the state at the run's end): unfinished_feasible (1 unfinished with a "
           "passage, 0 finished, NaN without a passage: a campaign predicate on it is evaluated on feasible runs "
@@ -235,8 +238,10 @@ BlockType mission_progress_type() {
            param::path("scene", "", "scene file whose tree_rows bound the passages"),
            param::matrix("tree_rows", Eigen::MatrixXd(0, 4), "m", "extra tree lines, rows {x0, y0, x1, y1}")
                .columns_named({"x0", "y0", "x1", "y1"}),
-           param::real("width", 1.0, "m", "the footprint's width: the narrowest passage it takes (Husky A200: 1 m)")
+           param::real("width", 1.0, "m", "the footprint's width, half of which it keeps from tree lines (Husky A200: 1 m)")
                .in(Interval::above(0)),
+           param::real("min_corridor", 0.1, "m", "the narrowest corridor for the robot's centre that is a passage")
+               .in(Interval::at_least(0)),
            param::real("stall_time", 10.0, "s", "no progress for this long (with a passage) is a stall")
                .in(Interval::above(0)),
            param::real("min_advance", 0.1, "m", "progress smaller than this does not restart the stall clock")

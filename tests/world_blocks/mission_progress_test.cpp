@@ -19,32 +19,35 @@ using laws::Segment;
 // An aisle along +X: tree lines at y = +-1.35 (2.7 m apart, the LIDO aisles), x in [0, 25].
 const std::vector<Segment> kAisle = {{{0, 1.35}, {25, 1.35}}, {{0, -1.35}, {25, -1.35}}};
 
-TEST(MissionPassage, AConeOnTheAisleCentreLeavesNoRoomForTheFootprint) {
-  // 1.35 - 0.6 = 0.75 m each side: less than the 1 m footprint.
-  const auto g = laws::passage_gaps({{10, 0}, 0.6}, {1, 0}, kAisle, {}, 5.0);
-  EXPECT_NEAR(g.left, 0.75, 1e-12);
-  EXPECT_NEAR(g.right, 0.75, 1e-12);
-  EXPECT_FALSE(laws::passage_exists(g, 1.0));
-  // 0.4 m to the left: 1.15 m on its right.
-  const auto off = laws::passage_gaps({{10, 0.4}, 0.6}, {1, 0}, kAisle, {}, 5.0);
-  EXPECT_NEAR(off.left, 0.35, 1e-12);
-  EXPECT_NEAR(off.right, 1.15, 1e-12);
-  EXPECT_TRUE(laws::passage_exists(off, 1.0));
-  // ... unless another cone's safe circle narrows that side: (10.5, -1.0) with 0.3 m leaves 0.93 - 0.9 m.
-  const Circle other{{10.5, -1.0}, 0.3};
-  const auto narrowed = laws::passage_gaps({{10, 0.4}, 0.6}, {1, 0}, kAisle, {&other, 1}, 5.0);
-  EXPECT_NEAR(narrowed.right, std::hypot(0.5, 1.4) - 0.9, 1e-12);
-  EXPECT_FALSE(laws::passage_exists(narrowed, 1.0));
+TEST(MissionPassage, TheCentreNeedsACorridorBesideTheSafeCircleAndHalfTheFootprintFromTheRows) {
+  // A cone on the aisle's centre with a 0.6 m safe circle (the robot's 0.5 m half-width in it): 1.35 - 0.6 - 0.5
+  // = 0.25 m of corridor for the centre on each side, a passage (min_corridor 0.1 m).
+  const auto g = laws::passage_gaps({{10, 0}, 0.6}, {1, 0}, kAisle, {}, 0.5, 5.0);
+  EXPECT_NEAR(g.left, 0.25, 1e-12);
+  EXPECT_NEAR(g.right, 0.25, 1e-12);
+  EXPECT_TRUE(laws::passage_exists(g, 0.1));
+  // A 0.8 m safe circle leaves 0.05 m each side: no passage.
+  EXPECT_FALSE(laws::passage_exists(laws::passage_gaps({{10, 0}, 0.8}, {1, 0}, kAisle, {}, 0.5, 5.0), 0.1));
+  // 0.4 m to the left: none on its left, 0.65 m on its right ...
+  const auto off = laws::passage_gaps({{10, 0.4}, 0.6}, {1, 0}, kAisle, {}, 0.5, 5.0);
+  EXPECT_NEAR(off.left, -0.15, 1e-12);
+  EXPECT_NEAR(off.right, 0.65, 1e-12);
+  EXPECT_TRUE(laws::passage_exists(off, 0.1));
+  // ... unless another safe circle closes that side (less its own radius only: it bounds the centre already).
+  const Circle other{{10.3, -0.6}, 0.5};
+  const auto narrowed = laws::passage_gaps({{10, 0.4}, 0.6}, {1, 0}, kAisle, {&other, 1}, 0.5, 5.0);
+  EXPECT_NEAR(narrowed.right, std::hypot(0.3, 1.0) - 1.1, 1e-12);
+  EXPECT_FALSE(laws::passage_exists(narrowed, 0.1));
 }
 
 TEST(MissionPassage, InTheHeadlandTheOpenSideIsAPassage) {
   // Obs2 of the field set (-1.2, -3.8), beyond the row ends x = 0, the path turning along -Y: the row end
-  // (0, -4.05) is 0.63 m from its safe circle on one side, nothing on the other (open_gap).
+  // (0, -4.05) leaves 0.13 m of corridor on one side, nothing bounds the other (open_gap).
   const std::vector<Segment> rows = {{{0, -1.35}, {25, -1.35}}, {{0, -4.05}, {25, -4.05}}};
-  const auto g = laws::passage_gaps({{-1.2, -3.8}, 0.6}, {0, -1}, rows, {}, 5.0);
-  EXPECT_NEAR(std::min(g.left, g.right), std::hypot(1.2, 0.25) - 0.6, 1e-12);
+  const auto g = laws::passage_gaps({{-1.2, -3.8}, 0.6}, {0, -1}, rows, {}, 0.5, 5.0);
+  EXPECT_NEAR(std::min(g.left, g.right), std::hypot(1.2, 0.25) - 0.6 - 0.5, 1e-12);
   EXPECT_EQ(std::max(g.left, g.right), 5.0);
-  EXPECT_TRUE(laws::passage_exists(g, 1.0));
+  EXPECT_TRUE(laws::passage_exists(g, 0.1));
 }
 
 TEST(MissionPath, NearestPointIsSoughtInTheWindowOnly) {
@@ -111,8 +114,8 @@ TEST(MissionProgressBlock, TenSecondsWithoutProgressWithAPassageIsAStall) {
 
 TEST(MissionProgressBlock, ABlockedAisleIsNoStallButANoPassageScenarioThatMustEndStopped) {
   Monitor m;
-  const std::vector<double> centred = {6, 0, 0, 0, 0.6};   // 0.75 m each side: no passage
-  const std::vector<double> offset = {6, 0.4, 0, 0, 0.6};  // 1.15 m on its right
+  const std::vector<double> centred = {6, 0, 0, 0, 0.8};   // a wide cone on the centre: 0.05 m each side
+  const std::vector<double> offset = {6, 0.4, 0, 0, 0.8};  // 0.45 m on its right
   double t = 0.0;
   for (; t < 20.0; t += 0.05) m.at(t, 4.0, offset);
   EXPECT_EQ(m["blocked"], 0.0);
@@ -126,30 +129,30 @@ TEST(MissionProgressBlock, ABlockedAisleIsNoStallButANoPassageScenarioThatMustEn
   m.at(t, 4.0, centred, 0.05);
   EXPECT_EQ(m["no_passage_moving"], 1.0);              // still moving
   // Out of reach (3 m from the safe circle) the cone does not block the robot.
-  m.at(t += 0.05, 4.0, {9, 0, 0, 0, 0.6});
+  m.at(t += 0.05, 4.0, {9, 0, 0, 0, 0.8});
   EXPECT_EQ(m["blocked"], 0.0);
   // A cone on the next aisle's centre (2.7 m across) is not on the robot's way.
-  m.at(t += 0.05, 4.0, {6, 2.7, 0, 0, 0.6});
+  m.at(t += 0.05, 4.0, {6, 2.7, 0, 0, 0.8});
   EXPECT_EQ(m["blocked"], 0.0);
 }
 
 TEST(MissionProgressBlock, AStandingConeThatBlocksThePathAnywhereMakesANoPassageScenarioForEveryController) {
   Monitor m;
-  // A cone on the aisle's centre 16 m ahead (out of reach): the scenario has no passage from the start, though the
-  // robot is not blocked yet; the verdicts hold even if a controller drives through it and finishes.
-  m.at(0.0, 4.0, {20, 0, 0, 0, 0.6}, 0.5);
+  // A wide cone on the aisle's centre 16 m ahead (out of reach): the scenario has no passage from the start, though
+  // the robot is not blocked yet; the verdicts hold even if a controller drives through it and finishes.
+  m.at(0.0, 4.0, {20, 0, 0, 0, 0.8}, 0.5);
   EXPECT_EQ(m["static_block"], 1.0);
   EXPECT_EQ(m["blocked"], 0.0);
   EXPECT_EQ(m["no_passage"], 1.0);
   EXPECT_TRUE(std::isnan(m["unfinished_feasible"]));
   EXPECT_EQ(m["no_passage_moving"], 1.0);
-  m.at(0.05, 30.0, {20, 0, 0, 0, 0.6}, 0.0, 1.0);
+  m.at(0.05, 30.0, {20, 0, 0, 0, 0.8}, 0.0, 1.0);
   EXPECT_EQ(m["no_passage"], 1.0);
   EXPECT_TRUE(std::isnan(m["unfinished_feasible"]));
   EXPECT_EQ(m["no_passage_moving"], 0.0);
   // The same cone moving along the aisle blocks only where it is: no static block, a feasible scenario.
   Monitor moving;
-  moving.at(0.0, 4.0, {20, 0, -0.3, 0, 0.6}, 0.5);
+  moving.at(0.0, 4.0, {20, 0, -0.3, 0, 0.8}, 0.5);
   EXPECT_EQ(moving["static_block"], 0.0);
   EXPECT_EQ(moving["no_passage"], 0.0);
   EXPECT_EQ(moving["unfinished_feasible"], 1.0);
