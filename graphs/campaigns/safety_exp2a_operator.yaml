@@ -18,8 +18,10 @@ params: [safety/exp2a_segment.yaml]   # the first 66.5 m of the mission (all but
 seed: 14002
 samples: 10000
 set:
-  solver.type: erk                 # ARKODE's explicit Runge-Kutta: half CVODE's cost; not rk4, whose fixed 10 ms step is
-                                   # unstable on the stick's stiff end stop (a full pitch), giving NaN
+  # Classic RK4 at 2 ms (five steps per tick), as hmi.stick asks for a firm grip (the axis at its end stop under
+  # a full pitch: about 700 1/s), at 0.6 of ERK's cost; the metrics agree with CVODE's to 1e-6 m.
+  solver.type: rk4
+  solver.substeps: 5
   operator.intents:
     - {do: slow, when: time, at: 10, duration: 5, speed: 0.5, obstacle: Obs1}
     - {do: goto, when: time, at: 40, duration: 5, speed: 0.5, x: 10, y: 1.35}

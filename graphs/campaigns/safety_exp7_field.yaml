@@ -15,9 +15,11 @@ graph: safety/exp7_cbf.yaml
 seed: 14007
 samples: 10000
 set:
-  solver.type: rk4                 # one classic RK4 step per 10 ms tick: the plant's input is held over the tick; the
-                                   # metrics agree with CVODE's to 1e-7 m at a third of ERK's cost (the released stick
-                                   # never reaches its stiff end stop here, on which this step would be unstable)
+  # Classic RK4, two 5 ms steps per tick: the plant's input is held over the tick and the metrics agree with
+  # CVODE's to 1e-7 m, at half ERK's cost. Two steps, not one: the released stick's end stop (316 rad/s, reached when
+  # the controller maps a full command onto it) is unstable under one 10 ms step (NaN) and stable under 5 ms.
+  solver.type: rk4
+  solver.substeps: 2
 vary:
   # Obs1 anywhere along the second aisle's straight part, up to 0.4 m either side of its centre line y = -2.7
   # (the scene: (10, -2.8)); as graphs/campaigns/exp7_field_jitter.yaml.
