@@ -52,29 +52,15 @@ std::string return_flag_name(int flag) {
 class ErkIntegrator final : public Integrator {
  public:
   ErkIntegrator(int n, const SolverSettings& settings, Derivative f) : n_(n), f_(f) {
-    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
-    y_ = N_VNew_Serial(n, context_);
-    if (y_ == nullptr) throw std::runtime_error("ARKODE: cannot allocate the state vector");
-    N_VConst(0.0, y_);
-    memory_ = ERKStepCreate(&ErkIntegrator::rhs, 0.0, y_, context_);
-    if (memory_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
-    check(ERKStepSetUserData(memory_, this), "ERKStepSetUserData");
-    check(ERKStepSetTableNum(memory_, table_id(settings.table)), "ERKStepSetTableNum");
-    check(ERKStepSStolerances(memory_, settings.rtol, settings.atol), "ERKStepSStolerances");
-    check(ERKStepSetMaxNumSteps(memory_, 100000), "ERKStepSetMaxNumSteps");
-    if (settings.max_step > 0) check(ERKStepSetMaxStep(memory_, settings.max_step), "ERKStepSetMaxStep");
-    // Output is only ever asked for at the stop time, which the last step reaches to within roundoff (6.4 still
-    // interpolates there); a cubic Hermite needs no derivative evaluation, the default quartic of the 5th-order
-    // tables one per major step.
-    check(ERKStepSetInterpolantDegree(memory_, 3), "ERKStepSetInterpolantDegree");
-    check(ERKStepSetErrHandlerFn(memory_, &ErkIntegrator::on_error, this), "ERKStepSetErrHandlerFn");
+    try {
+      set_up(settings);
+    } catch (...) {
+      release();  // a destructor does not run after a throwing constructor
+      throw;
+    }
   }
 
-  ~ErkIntegrator() override {
-    ERKStepFree(&memory_);
-    N_VDestroy(y_);
-    SUNContext_Free(&context_);
-  }
+  ~ErkIntegrator() override { release(); }
 
   // ERKStepReset keeps ERKStep's counters, so its step count needs no bookkeeping across resets.
   void reset(double t, const double* x) override {
@@ -107,6 +93,32 @@ class ErkIntegrator final : public Integrator {
   const char* name() const override { return "erk"; }
 
  private:
+  void set_up(const SolverSettings& settings) {
+    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(n_, context_);
+    if (y_ == nullptr) throw std::runtime_error("ARKODE: cannot allocate the state vector");
+    N_VConst(0.0, y_);
+    memory_ = ERKStepCreate(&ErkIntegrator::rhs, 0.0, y_, context_);
+    if (memory_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
+    check(ERKStepSetUserData(memory_, this), "ERKStepSetUserData");
+    check(ERKStepSetTableNum(memory_, table_id(settings.table)), "ERKStepSetTableNum");
+    check(ERKStepSStolerances(memory_, settings.rtol, settings.atol), "ERKStepSStolerances");
+    check(ERKStepSetMaxNumSteps(memory_, 100000), "ERKStepSetMaxNumSteps");
+    if (settings.max_step > 0) check(ERKStepSetMaxStep(memory_, settings.max_step), "ERKStepSetMaxStep");
+    // Output is only ever asked for at the stop time, which the last step reaches to within roundoff (6.4 still
+    // interpolates there); a cubic Hermite needs no derivative evaluation, the default quartic of the 5th-order
+    // tables one per major step.
+    check(ERKStepSetInterpolantDegree(memory_, 3), "ERKStepSetInterpolantDegree");
+    check(ERKStepSetErrHandlerFn(memory_, &ErkIntegrator::on_error, this), "ERKStepSetErrHandlerFn");
+  }
+
+  // Frees what set_up made, in reverse order; a handle it never made is still null and skipped.
+  void release() noexcept {
+    if (memory_ != nullptr) ERKStepFree(&memory_);
+    if (y_ != nullptr) N_VDestroy(y_);
+    if (context_ != nullptr) SUNContext_Free(&context_);
+  }
+
   static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<ErkIntegrator*>(user);
     ++self->evaluations_;

@@ -34,38 +34,15 @@ std::string return_flag_name(int flag) {
 class CvodeIntegrator final : public Integrator {
  public:
   CvodeIntegrator(int n, const SolverSettings& settings, Derivative f) : n_(n), f_(f) {
-    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
-    y_ = N_VNew_Serial(n, context_);
-    if (y_ == nullptr) throw std::runtime_error("CVODE: cannot allocate the state vector");
-    N_VConst(0.0, y_);
-    const bool bdf = settings.method == SolverSettings::Method::Bdf;
-    memory_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, context_);
-    if (memory_ == nullptr) throw std::runtime_error("CVodeCreate failed");
-    check(CVodeInit(memory_, &CvodeIntegrator::rhs, 0.0, y_), "CVodeInit");
-    check(CVodeSetUserData(memory_, this), "CVodeSetUserData");
-    check(CVodeSStolerances(memory_, settings.rtol, settings.atol), "CVodeSStolerances");
-    check(CVodeSetMaxNumSteps(memory_, 100000), "CVodeSetMaxNumSteps");
-    if (settings.max_step > 0) check(CVodeSetMaxStep(memory_, settings.max_step), "CVodeSetMaxStep");
-    if (bdf) {
-      matrix_ = SUNDenseMatrix(n, n, context_);
-      linear_solver_ = SUNLinSol_Dense(y_, matrix_, context_);
-      check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
-      check(CVodeSetJacFn(memory_, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
-    } else {
-      nonlinear_solver_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
-      check(CVodeSetNonlinearSolver(memory_, nonlinear_solver_), "CVodeSetNonlinearSolver");
+    try {
+      set_up(settings);
+    } catch (...) {
+      release();  // a destructor does not run after a throwing constructor
+      throw;
     }
-    check(CVodeSetErrHandlerFn(memory_, &CvodeIntegrator::on_error, this), "CVodeSetErrHandlerFn");
   }
 
-  ~CvodeIntegrator() override {
-    CVodeFree(&memory_);
-    if (nonlinear_solver_ != nullptr) SUNNonlinSolFree(nonlinear_solver_);
-    if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
-    if (matrix_ != nullptr) SUNMatDestroy(matrix_);
-    N_VDestroy(y_);
-    SUNContext_Free(&context_);
-  }
+  ~CvodeIntegrator() override { release(); }
 
   void reset(double t, const double* x) override {
     long steps = 0;
@@ -98,6 +75,41 @@ class CvodeIntegrator final : public Integrator {
   const char* name() const override { return "cvode"; }
 
  private:
+  void set_up(const SolverSettings& settings) {
+    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(n_, context_);
+    if (y_ == nullptr) throw std::runtime_error("CVODE: cannot allocate the state vector");
+    N_VConst(0.0, y_);
+    const bool bdf = settings.method == SolverSettings::Method::Bdf;
+    memory_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, context_);
+    if (memory_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+    check(CVodeInit(memory_, &CvodeIntegrator::rhs, 0.0, y_), "CVodeInit");
+    check(CVodeSetUserData(memory_, this), "CVodeSetUserData");
+    check(CVodeSStolerances(memory_, settings.rtol, settings.atol), "CVodeSStolerances");
+    check(CVodeSetMaxNumSteps(memory_, 100000), "CVodeSetMaxNumSteps");
+    if (settings.max_step > 0) check(CVodeSetMaxStep(memory_, settings.max_step), "CVodeSetMaxStep");
+    if (bdf) {
+      matrix_ = SUNDenseMatrix(n_, n_, context_);
+      linear_solver_ = SUNLinSol_Dense(y_, matrix_, context_);
+      check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
+      check(CVodeSetJacFn(memory_, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
+    } else {
+      nonlinear_solver_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
+      check(CVodeSetNonlinearSolver(memory_, nonlinear_solver_), "CVodeSetNonlinearSolver");
+    }
+    check(CVodeSetErrHandlerFn(memory_, &CvodeIntegrator::on_error, this), "CVodeSetErrHandlerFn");
+  }
+
+  // Frees what set_up made, in reverse order; a handle it never made is still null and skipped.
+  void release() noexcept {
+    if (memory_ != nullptr) CVodeFree(&memory_);
+    if (nonlinear_solver_ != nullptr) SUNNonlinSolFree(nonlinear_solver_);
+    if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
+    if (matrix_ != nullptr) SUNMatDestroy(matrix_);
+    if (y_ != nullptr) N_VDestroy(y_);
+    if (context_ != nullptr) SUNContext_Free(&context_);
+  }
+
   static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);
     ++self->evaluations_;

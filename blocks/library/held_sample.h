@@ -1,5 +1,5 @@
 // The last accepted sample of a source that arrives at its own times (a GNSS fix, an IMU heading): which samples
-// replace it and how old it is. Shared by the world's sensor models, which hold a measurement between epochs, and
+// replace it, how old it is and whether it is still fresh. Shared by the world's sensor models, which hold a measurement between epochs, and
 // the controller's pose assembly, which holds what the sensors delivered.
 #pragma once
 
@@ -28,5 +28,10 @@ inline bool accepts_sample(const HeldSource& held, bool valid, bool values_finit
 inline double sample_age(const HeldSource& held, double t) noexcept {
   return held.has ? t - held.stamp : std::numeric_limits<double>::infinity();
 }
+
+// A sample is fresh when its age is at most its deadline. Never fresh when nothing was accepted (age +inf) or the
+// age is NaN. A stamp from the future (negative age, clock skew) counts as fresh. The one freshness rule of the
+// pose assembly, the stick watchdog and the deployed readers' failsafe.
+inline bool is_fresh(double age, double deadline) noexcept { return age <= deadline; }
 
 }  // namespace trellis::laws

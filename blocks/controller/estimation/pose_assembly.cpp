@@ -7,8 +7,6 @@
 
 namespace trellis::laws {
 
-bool is_fresh(double age, double deadline) noexcept { return age <= deadline; }
-
 bool pose_is_stale(double gnss_age, double gnss_deadline, double imu_age, double imu_deadline) noexcept {
   return !(is_fresh(gnss_age, gnss_deadline) && is_fresh(imu_age, imu_deadline));
 }

@@ -14,11 +14,7 @@
 
 namespace trellis::laws {
 
-// A source is fresh when its age is at most its deadline. Never fresh when nothing was accepted (age +inf)
-// or the age is NaN. A stamp from the future (negative age, clock skew) counts as fresh.
-bool is_fresh(double age, double deadline) noexcept;
-
-// The staleness verdict of the pose: stale when either source is not fresh.
+// The staleness verdict of the pose: stale when either source is not fresh (is_fresh, held_sample.h).
 bool pose_is_stale(double gnss_age, double gnss_deadline, double imu_age, double imu_deadline) noexcept;
 
 // The pose from the antenna position and the IMU heading: psi = wrap(heading + heading_offset),

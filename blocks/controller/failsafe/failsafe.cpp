@@ -10,8 +10,6 @@ double sample_age(bool has_sample, double now_s, double received_s) noexcept {
   return now_s - received_s;
 }
 
-bool is_fresh(double age_s, double deadline_s) noexcept { return age_s <= deadline_s; }  // false for NaN
-
 const char* to_string(Verdict v) noexcept {
   switch (v) {
     case Verdict::accepted:

@@ -9,6 +9,8 @@
 #include <limits>
 #include <span>
 
+#include "blocks/library/held_sample.h"
+
 namespace trellis::failsafe {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -17,8 +19,8 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Age of the held sample [s]: now - received, +inf when nothing was ever received.
 double sample_age(bool has_sample, double now_s, double received_s) noexcept;
-// A sample is fresh when its age is at most the deadline (an age of +inf or NaN is never fresh).
-bool is_fresh(double age_s, double deadline_s) noexcept;
+// A sample is fresh when its age is at most the deadline: laws::is_fresh (blocks/library/held_sample.h).
+using laws::is_fresh;
 
 // ---- message validation ---------------------------------------------------------------------------------------
 
