@@ -131,7 +131,9 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
       figure_height += panel.height_scale;
       if (const YAML::Node bg = q["background"]) {
         const std::string rel = text_of(bg, file, "a scene file path");
-        panel.background = (fs::path(base_dir) / rel).lexically_normal().string();
+        // Absolute, as file parameters are (param_convert.cpp): the run folder's graph.yaml must name the same file.
+        const fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(base_dir) / rel;
+        panel.background = fs::absolute(path).lexically_normal().string();
         std::string why;
         if (bg.IsScalar() && !read_input_file(panel.background, why))
           sink_.error(loc_of(bg, file), "cannot read the panel's background scene file: " + why);

@@ -174,6 +174,17 @@ TEST(Cli, TheResolvedGraphOfARunHoldsTheWholeValueAnElementOverrideChanged) {
   EXPECT_NE(resolved.find("initial_pose: [0, 0, 1.5]"), std::string::npos) << resolved;
 }
 
+// A run folder is a reproducible record: its graph.yaml names every file the run read (scenes, waypoint tables,
+// plot backgrounds) by an absolute path, so it checks from the folder itself.
+TEST(Cli, TheResolvedGraphOfARunChecksFromItsRunFolder) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_resolved_check";
+  fs::remove_all(dir);
+  const Result run = trellis("run graphs/exp7.yaml --no-plots --set clock.duration=0.1 -o " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const Result check = trellis("check " + (dir / "graph.yaml").string());
+  EXPECT_EQ(check.status, 0) << check.output;
+}
+
 TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
   const Result r = trellis("params graphs/exp2a.yaml --set lyap.k_x=0.8");
   EXPECT_EQ(r.status, 2);
