@@ -15,11 +15,12 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-// Record labels treat these characters specially.
+// Text inside a record label: the record's field characters and the quoted string's own (" and the backslash)
+// are escaped once, so the label is written between quotes as it is (quoted() would escape its \n line breaks).
 std::string record_text(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '{' || c == '}' || c == '|' || c == '<' || c == '>' || c == '"') out += '\\';
+    if (c == '{' || c == '}' || c == '|' || c == '<' || c == '>' || c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out;
@@ -53,7 +54,7 @@ void emit_cluster(const CompiledGraph& g, const std::string& path, const Cluster
     label += record_text(short_name) + "\\n" + record_text(cb.type->name) + "\\n" + record_text(cb.sample_time.str());
     if (!outputs.empty()) label += "|{" + outputs + "}";
     label += "}";
-    out += indent + quoted(cb.name) + " [label=" + quoted(label) + "];\n";
+    out += indent + quoted(cb.name) + " [label=\"" + label + "\"];\n";
   }
 }
 

@@ -116,6 +116,14 @@ TEST(Cli, DrawShowsSubsystemsAsClusters) {
   EXPECT_NE(r.output.find("\"first/twice\":o0 -> \"second/twice\":i0"), std::string::npos) << r.output;
 }
 
+// A block's label is its name, type and rate on three lines: DOT's \n line break, not a literal backslash-n.
+TEST(Cli, DrawLabelsABlockWithItsNameTypeAndRateOnThreeLines) {
+  const Result r = trellis("draw graphs/examples/unicycle_circle.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("robot\\nplant.unicycle\\ncontinuous"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\\\\n"), std::string::npos) << r.output;
+}
+
 TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
   const Result r = trellis("params graphs/exp2a.yaml --set controller.k_jx=1.2");
   EXPECT_EQ(r.status, 0) << r.output;
