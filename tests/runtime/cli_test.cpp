@@ -116,6 +116,14 @@ TEST(Cli, DrawShowsSubsystemsAsClusters) {
   EXPECT_NE(r.output.find("\"first/twice\":o0 -> \"second/twice\":i0"), std::string::npos) << r.output;
 }
 
+// A block's label is its name, type and rate on three lines: DOT's \n line break, not a literal backslash-n.
+TEST(Cli, DrawLabelsABlockWithItsNameTypeAndRateOnThreeLines) {
+  const Result r = trellis("draw graphs/examples/unicycle_circle.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("robot\\nplant.unicycle\\ncontinuous"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\\\\n"), std::string::npos) << r.output;
+}
+
 TEST(Cli, ParamsListsEveryTunableWithItsOverridePathAndWhereItWasSet) {
   const Result r = trellis("params graphs/exp2a.yaml --set controller.k_jx=1.2");
   EXPECT_EQ(r.status, 0) << r.output;
@@ -172,6 +180,17 @@ TEST(Cli, TheResolvedGraphOfARunHoldsTheWholeValueAnElementOverrideChanged) {
   std::ifstream in(dir / "graph.yaml");
   const std::string resolved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(resolved.find("initial_pose: [0, 0, 1.5]"), std::string::npos) << resolved;
+}
+
+// A run folder is a reproducible record: its graph.yaml names every file the run read (scenes, waypoint tables,
+// plot backgrounds) by an absolute path, so it checks from the folder itself.
+TEST(Cli, TheResolvedGraphOfARunChecksFromItsRunFolder) {
+  const fs::path dir = fs::temp_directory_path() / "trellis_cli_resolved_check";
+  fs::remove_all(dir);
+  const Result run = trellis("run graphs/exp7.yaml --no-plots --set clock.duration=0.1 -o " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const Result check = trellis("check " + (dir / "graph.yaml").string());
+  EXPECT_EQ(check.status, 0) << check.output;
 }
 
 TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
