@@ -35,6 +35,10 @@ blocks:
   clearance: {type: monitor.obstacle_distance}
   rows: {type: monitor.tree_rows, params: {scene: graphs/orchards/lido.yaml}}
   peaks: {type: monitor.limits}
+  mission:
+    type: monitor.mission_progress
+    params: {reference: graphs/orchards/lido_serpentine.csv, scene: graphs/orchards/lido.yaml}
+  unfinished: {type: sources.constant, params: {value: [0]}}
   stick: {type: hmi.stick}
   operator:
     type: hmi.operator_model
@@ -44,6 +48,7 @@ blocks:
         - {do: pass, when: near, obstacle: Obs1, within: 100, side: left, margin: 0.2}
         - {do: follow, y: 0, heading: 0, duration: 10}
         - {do: shortcut, x: 30, y: 1, side: left, margin: 1, heading: 3.1416}
+        - {do: goto, obstacle: Obs1, duration: 5}
         - {do: stop, when: time, at: 80, duration: 5}
 wires:
   - command.y -> stick.target
@@ -51,7 +56,10 @@ wires:
   - stick.stick -> operator.stick
   - robot.pose -> operator.pose
   - obstacles.obstacles -> operator.obstacles
-  - command.y -> robot.u, peaks.u
+  - command.y -> robot.u, peaks.u, peaks.executed, mission.u
+  - robot.pose -> mission.pose
+  - obstacles.obstacles -> mission.obstacles
+  - unfinished.y -> mission.finished
   - push.d -> robot.d
   - robot.pose -> gnss.pose, imu.pose, rows.pose
   - gnss.position -> localisation.gnss_position
