@@ -14,6 +14,12 @@ struct Pose2 {
   double psi = 0.0;
 };
 
+// A waypoint of a path (the reference trajectory's, a mission's) [m], world frame.
+struct Waypoint {
+  double x = 0.0;
+  double y = 0.0;
+};
+
 // A unicycle velocity command, Eq. (3): surge speed u [m/s] and yaw rate r [rad/s] (counter-clockwise > 0).
 // Used for u_c, u_lambda, u_o, u_a, u_h and the blended u of the paper.
 struct VelocityCommand {

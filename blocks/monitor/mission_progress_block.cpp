@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 #include "blocks/library/signal_layouts.h"
 #include "blocks/monitor/mission_progress.h"
 #include "blocks/world/scene/orchard_scene.h"

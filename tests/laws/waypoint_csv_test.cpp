@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 
 namespace trellis::laws {
 namespace {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 #include "blocks/controller/reference/waypoint_reference.h"
 #include "blocks/world/scene/orchard_geometry.h"
 #include "blocks/world/scene/orchard_scene.h"

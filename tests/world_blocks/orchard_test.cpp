@@ -10,7 +10,7 @@
 
 #include "blocks/world/scene/orchard_geometry.h"
 #include "blocks/world/scene/orchard_scene.h"
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 #include "blocks/controller/reference/waypoint_reference.h"
 
 namespace trellis::laws {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 #include "blocks/controller/reference/waypoint_reference.h"
 #include "runtime/param_table.h"
 #include "runtime/param.h"

@@ -19,11 +19,6 @@
 
 namespace trellis::laws {
 
-struct Waypoint {
-  double x = 0.0;  // [m]
-  double y = 0.0;  // [m]
-};
-
 struct ReferencePathParams {
   double u_d = 0.7;  // desired surge speed [m/s], Table III
   static const ParamTable<ReferencePathParams>& param_table();  // every field's declaration (runtime/param_table.h)

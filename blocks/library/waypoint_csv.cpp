@@ -1,4 +1,4 @@
-#include "blocks/controller/reference/waypoint_csv.h"
+#include "blocks/library/waypoint_csv.h"
 
 #include <charconv>
 #include <cmath>

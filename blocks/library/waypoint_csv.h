@@ -1,4 +1,5 @@
-// Waypoint files for the reference trajectory: one "x,y" per line [m], world frame.
+// Waypoint files (the reference trajectory's, a mission's): one "x,y" per line [m], world frame. In the library
+// because the controller (reference.waypoints) and the monitors (monitor.mission_progress) both read them.
 //
 // Format: fields separated by a comma (spaces and tabs around them ignored); '#' starts a comment that runs to
 // the end of the line; blank lines are skipped; the first non-blank line may be a header (any line whose two
@@ -10,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "blocks/controller/reference/waypoint_reference.h"
+#include "blocks/library/types.h"
 
 namespace trellis::laws {
 
