@@ -13,5 +13,6 @@ trellis_test(laws_tests
     reference_test.cpp
     waypoint_csv_test.cpp
     closed_loop_test.cpp
+    base_limiter_test.cpp
   LIBS trellis_laws
   LABELS laws)
