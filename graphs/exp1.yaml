@@ -23,6 +23,11 @@ blocks:
   robot_scaled:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
+  # Each robot's base with its own limits, as on the Husky (plant.base_limiter, docs/paper.md D23).
+  base_limiter_unscaled:
+    type: plant.base_limiter
+  base_limiter_scaled:
+    type: plant.base_limiter
   tracker_unscaled:
     include: subsystems/lyapunov_tracker.yaml
     params:
@@ -56,9 +61,11 @@ blocks:
     params: {scene: orchards/open_field.yaml}
 wires:
   - robot_unscaled.pose -> tracker_unscaled.pose
-  - tracker_unscaled.u_lambda -> robot_unscaled.u, limits_unscaled.u
+  - tracker_unscaled.u_lambda -> base_limiter_unscaled.command, limits_unscaled.u
+  - base_limiter_unscaled.u -> robot_unscaled.u
   - robot_scaled.pose -> tracker_scaled.pose
-  - tracker_scaled.u_lambda -> robot_scaled.u, limits_scaled.u
+  - tracker_scaled.u_lambda -> base_limiter_scaled.command, limits_scaled.u
+  - base_limiter_scaled.u -> robot_scaled.u
   - robot_unscaled.pose[0:2] -> tracking_unscaled.position
   - tracker_unscaled.pose_d[0:2] -> tracking_unscaled.reference
   - robot_scaled.pose[0:2] -> tracking_scaled.position
@@ -70,12 +77,17 @@ log:
   period: 0.05
   signals: [robot_unscaled.pose, robot_scaled.pose, tracker_scaled.pose_d, tracker_unscaled.u_lambda,
             tracker_scaled.u_lambda, tracker_scaled.lambda, tracker_scaled.V, tracker_scaled.lambda_active,
-            tracker_scaled.rates,
+            tracker_scaled.rates, base_limiter_unscaled.u, base_limiter_scaled.u,
             tracker_unscaled.V, tracking_unscaled.e_xy, tracking_scaled.e_xy, tracker_scaled.finished]
 metrics:
   # the scaled run (law (18), c = 0.7): bounds |u| <= 0.7 + 0.6 sqrt(1.4) = 1.41 m/s, |r| <= |r_d| + 2.18 rad/s (D4)
   max_abs_u: {signal: "tracker_scaled.u_lambda[0]", reduce: max_abs}
   max_abs_r: {signal: "tracker_scaled.u_lambda[1]", reduce: max_abs}
+  # max_abs_u, max_abs_r: the command; *_executed: what the base executed (1 m/s, 2 rad/s at most)
+  max_abs_u_executed: {signal: "base_limiter_scaled.u[0]", reduce: max_abs}
+  max_abs_r_executed: {signal: "base_limiter_scaled.u[1]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter_scaled.limited[0]", reduce: time_nonzero}   # the base changed u
+  base_limited_r_s: {signal: "base_limiter_scaled.limited[1]", reduce: time_nonzero}   # the base changed r
   e_xy_rms: {signal: "tracking_scaled.e_xy[0]", reduce: rms}
   e_xy_max: {signal: "tracking_scaled.e_xy[0]", reduce: max}
   e_xy_rms_after_40s: {signal: "tracking_scaled.e_xy[0]", reduce: rms, from: 40}
@@ -85,6 +97,10 @@ metrics:
   # the unscaled run (law (6))
   max_abs_u_unscaled: {signal: "tracker_unscaled.u_lambda[0]", reduce: max_abs}
   max_abs_r_unscaled: {signal: "tracker_unscaled.u_lambda[1]", reduce: max_abs}
+  max_abs_u_executed_unscaled: {signal: "base_limiter_unscaled.u[0]", reduce: max_abs}
+  max_abs_r_executed_unscaled: {signal: "base_limiter_unscaled.u[1]", reduce: max_abs}
+  base_limited_u_s_unscaled: {signal: "base_limiter_unscaled.limited[0]", reduce: time_nonzero}
+  base_limited_r_s_unscaled: {signal: "base_limiter_unscaled.limited[1]", reduce: time_nonzero}
   e_xy_rms_unscaled: {signal: "tracking_unscaled.e_xy[0]", reduce: rms}
   e_xy_max_unscaled: {signal: "tracking_unscaled.e_xy[0]", reduce: max}
   e_xy_max_unscaled_after_40s: {signal: "tracking_unscaled.e_xy[0]", reduce: max, from: 40}

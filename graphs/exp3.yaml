@@ -22,6 +22,10 @@ blocks:
   robot_nmpc10:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
+  base_limiter_nmpc:                 # each robot's base with its own limits (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
+  base_limiter_nmpc10:
+    type: plant.base_limiter
   tracker_nmpc:
     include: subsystems/nmpc_tracker.yaml
     params:
@@ -49,20 +53,27 @@ blocks:
 wires:
   - robot_nmpc.pose -> tracker_nmpc.pose, rows_nmpc.pose
   - robot_nmpc10.pose -> tracker_nmpc10.pose
-  - tracker_nmpc.u_lambda -> robot_nmpc.u, limits_nmpc.u
-  - tracker_nmpc10.u_lambda -> robot_nmpc10.u
+  - tracker_nmpc.u_lambda -> base_limiter_nmpc.command, limits_nmpc.u
+  - base_limiter_nmpc.u -> robot_nmpc.u
+  - tracker_nmpc10.u_lambda -> base_limiter_nmpc10.command
+  - base_limiter_nmpc10.u -> robot_nmpc10.u
   - robot_nmpc.pose[0:2] -> tracking_nmpc.position
   - tracker_nmpc.pose_d[0:2] -> tracking_nmpc.reference
   - robot_nmpc10.pose[0:2] -> tracking_nmpc10.position
   - tracker_nmpc10.pose_d[0:2] -> tracking_nmpc10.reference
 log:
   signals: [robot_nmpc.pose, robot_nmpc10.pose, tracker_nmpc.pose_d, tracker_nmpc.u_lambda, tracker_nmpc10.u_lambda,
+            base_limiter_nmpc.u, base_limiter_nmpc10.u,
             tracking_nmpc.e_xy, tracking_nmpc10.e_xy, tracker_nmpc.nmpc_status, tracker_nmpc.nmpc_fallback,
             tracker_nmpc.nmpc_iterations, tracker_nmpc10.nmpc_status, tracker_nmpc10.nmpc_iterations]
 metrics:
   # the NMPC called at 100 Hz
   max_abs_u: {signal: "tracker_nmpc.u_lambda[0]", reduce: max_abs}
   max_abs_r: {signal: "tracker_nmpc.u_lambda[1]", reduce: max_abs}
+  max_abs_u_executed: {signal: "base_limiter_nmpc.u[0]", reduce: max_abs}       # what the base executed
+  max_abs_r_executed: {signal: "base_limiter_nmpc.u[1]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter_nmpc.limited[0]", reduce: time_nonzero}   # the base changed u
+  base_limited_r_s: {signal: "base_limiter_nmpc.limited[1]", reduce: time_nonzero}   # the base changed r
   e_xy_rms: {signal: "tracking_nmpc.e_xy[0]", reduce: rms}
   e_xy_max: {signal: "tracking_nmpc.e_xy[0]", reduce: max}
   e_xy_rms_after_40s: {signal: "tracking_nmpc.e_xy[0]", reduce: rms, from: 40}
@@ -77,6 +88,10 @@ metrics:
   # the NMPC called at 10 Hz (the paper's rate)
   max_abs_u_nmpc10: {signal: "tracker_nmpc10.u_lambda[0]", reduce: max_abs}
   max_abs_r_nmpc10: {signal: "tracker_nmpc10.u_lambda[1]", reduce: max_abs}
+  max_abs_u_executed_nmpc10: {signal: "base_limiter_nmpc10.u[0]", reduce: max_abs}
+  max_abs_r_executed_nmpc10: {signal: "base_limiter_nmpc10.u[1]", reduce: max_abs}
+  base_limited_u_s_nmpc10: {signal: "base_limiter_nmpc10.limited[0]", reduce: time_nonzero}
+  base_limited_r_s_nmpc10: {signal: "base_limiter_nmpc10.limited[1]", reduce: time_nonzero}
   e_xy_rms_nmpc10: {signal: "tracking_nmpc10.e_xy[0]", reduce: rms}
   e_xy_max_nmpc10: {signal: "tracking_nmpc10.e_xy[0]", reduce: max}
   e_xy_rms_after_40s_nmpc10: {signal: "tracking_nmpc10.e_xy[0]", reduce: rms, from: 40}
@@ -84,6 +99,8 @@ metrics:
   # exp1's scaled Lyapunov loop (law (18), c = 0.7), for the comparison
   max_abs_u_lyapunov: {signal: "tracker_scaled.u_lambda[0]", reduce: max_abs}
   max_abs_r_lyapunov: {signal: "tracker_scaled.u_lambda[1]", reduce: max_abs}
+  max_abs_u_executed_lyapunov: {signal: "base_limiter_scaled.u[0]", reduce: max_abs}
+  max_abs_r_executed_lyapunov: {signal: "base_limiter_scaled.u[1]", reduce: max_abs}
   e_xy_rms_lyapunov: {signal: "tracking_scaled.e_xy[0]", reduce: rms}
   e_xy_max_lyapunov: {signal: "tracking_scaled.e_xy[0]", reduce: max}
   e_xy_rms_after_40s_lyapunov: {signal: "tracking_scaled.e_xy[0]", reduce: rms, from: 40}

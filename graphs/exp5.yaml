@@ -21,6 +21,8 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
+  base_limiter:                # the robot base's own limits, as on the Husky (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
   disturbance:
     type: world.disturbance
     params: {C_d: 0.1, surge_share: 0.5, components: 4, min_frequency: 0.02, max_frequency: 0.5}
@@ -69,16 +71,22 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
-  - controller.u -> robot.u, limits.u
+  - controller.u -> base_limiter.command, limits.u
+  - base_limiter.u -> robot.u
 log:
   period: 0.05
   signals: [robot.pose, pose.pose, pose.stale, disturbance.d, stick.stick, controller.mapped, controller.u,
-            controller.u_a, controller.u_lambda, controller.weights, controller.lambda, controller.V,
+            base_limiter.u, controller.u_a, controller.u_lambda, controller.weights, controller.lambda, controller.V,
             controller.lambda_active, controller.epsilon, controller.time_scale_active, controller.pose_d,
             controller.e_xy, controller.finished, tracking.e_xy, rows.clearance, rows.crossings]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
+  # max_abs_u, max_abs_r: the command; *_executed: what the base executed (1 m/s, 2 rad/s at most)
+  max_abs_u_executed: {signal: "base_limiter.u[0]", reduce: max_abs}
+  max_abs_r_executed: {signal: "base_limiter.u[1]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter.limited[0]", reduce: time_nonzero}   # the base changed u
+  base_limited_r_s: {signal: "base_limiter.limited[1]", reduce: time_nonzero}   # the base changed r
   e_xy_rms: {signal: "tracking.e_xy[0]", reduce: rms}
   e_xy_max: {signal: "tracking.e_xy[0]", reduce: max}
   # e_xy on the four straights (between the turns, 5 s after each turn to recover), true pose against reference

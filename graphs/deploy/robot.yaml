@@ -2,6 +2,7 @@
 # the world in the experiment graph goes; DDS blocks take the places of the plant, the localisation, the stick and
 # the obstacle source:
 #   robot      plant.unicycle        -> dds.cmd_vel_writer   geometry_msgs/Twist on rt/cmd_vel (the Husky's base)
+#   base_limiter plant.base_limiter  -> (removed)            the Husky's base controller limits the command itself
 #   pose       estimation.pose_assembly -> dds.pose_reader      geometry_msgs/PoseStamped on rt/pose
 #   stick      hmi.stick             -> dds.remote_stick     sensor_msgs/Joy on rt/joy in, ForceFeedbackTarget out
 #   obstacles  world.obstacles     -> dds.obstacle_reader  trellis_msgs/ObstacleArray on rt/obstacles
@@ -19,7 +20,7 @@
 name: robot
 description: Field experiment controller on the robot, bound to DDS (cmd_vel, pose, joy, obstacles, telemetry).
 base: ../exp8.yaml
-remove: [robot, gnss, imu, disturbance, operator]
+remove: [robot, base_limiter, gnss, imu, disturbance, operator]
 clock: {base_period: 0.01, duration: forever}
 blocks:
   robot:

@@ -13,6 +13,8 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, -1.5, 0]}
+  base_limiter:                # the robot base's own limits, as on the Husky (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
   stick:
     type: hmi.stick
   operator:
@@ -33,15 +35,22 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
-  - controller.u -> robot.u
+  - controller.u -> base_limiter.command
+  - base_limiter.u -> robot.u
 log:
   period: 0.05
-  signals: [robot.pose, stick.stick, controller.mapped, controller.u, controller.u_lambda, controller.u_o,
+  signals: [robot.pose, stick.stick, controller.mapped, controller.u, base_limiter.u,
+            controller.u_lambda, controller.u_o,
             controller.lambda, controller.epsilon, controller.time_scale_active, controller.weights,
             controller.cbf_active, controller.clearance, controller.e_xy, controller.pose_d]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
+  # max_abs_u, max_abs_r: the command; *_executed: what the base executed (1 m/s, 2 rad/s at most)
+  max_abs_u_executed: {signal: "base_limiter.u[0]", reduce: max_abs}
+  max_abs_r_executed: {signal: "base_limiter.u[1]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter.limited[0]", reduce: time_nonzero}   # the base changed u
+  base_limited_r_s: {signal: "base_limiter.limited[1]", reduce: time_nonzero}   # the base changed r
   e_xy_max_after_20s: {signal: "controller.e_xy[0]", reduce: max, from: 20}
   min_obstacle_clearance: {signal: "controller.clearance[0]", reduce: min}
   time_scale_active_s: {signal: "controller.time_scale_active[0]", reduce: time_nonzero}

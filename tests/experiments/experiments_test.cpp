@@ -243,9 +243,14 @@ TEST(Experiments, Exp1UnscaledPeaksAreSeveralMetresPerSecondAndTheScaledRunStays
   EXPECT_GT(e.metric("lambda_active_s"), 5.0);
   EXPECT_LT(e.metric("lambda_active_s"), 40.0);
   EXPECT_DOUBLE_EQ(L.at("tracker_scaled/lambda.lambda[0]", 60), 1.0);
-  // Both reach the reference; the unscaled robot first ("reached the reference trajectory faster").
-  EXPECT_LT(e.metric("e_xy_max_after_40s"), 0.05);
-  EXPECT_LT(e.metric("e_xy_max_unscaled_after_40s"), 0.05);
+  // Both reach the reference; the unscaled robot first ("reached the reference trajectory faster"). On the path
+  // the error is below 1 cm (9 mm where the 10 Hz base lags the turns); where the reference stops dead at its end (166.75 s) the base brakes from 0.7 m/s at
+  // 3 m/s^2 in 0.1 s updates (0.4, 0.1, 0 m/s: plant.base_limiter) and the robot overshoots by 0.087 m
+  // (u_d^2 / (2 a) = 0.082 m of braking distance alone), so the whole-run metric is bounded by that.
+  EXPECT_LT(L.max("tracking_scaled.e_xy[0]", 40, 166.7), 0.01);
+  EXPECT_LT(L.max("tracking_unscaled.e_xy[0]", 40, 166.7), 0.01);
+  EXPECT_LT(e.metric("e_xy_max_after_40s"), 0.1);
+  EXPECT_LT(e.metric("e_xy_max_unscaled_after_40s"), 0.1);
   const double t_unscaled =
       L.first(0, 1e9, [&](std::size_t i) { return L["tracking_unscaled.e_xy[0]"][i] < 1.0; });
   const double t_scaled = L.first(0, 1e9, [&](std::size_t i) { return L["tracking_scaled.e_xy[0]"][i] < 1.0; });

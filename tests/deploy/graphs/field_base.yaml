@@ -1,9 +1,9 @@
-# A stand-in for graphs/exp8.yaml with the same block names and ports (robot, disturbance, gnss, imu, pose, stick,
-# operator, obstacles, controller, tracking, rows, clearance, limits), for the deployment tests: the orchard
-# mission on the LIDO serpentine with an operator stop from 6 s to 10 s (exp8's stop comes at 100 s, too late for
-# a test of about 30 s), RTK GNSS and IMU models, a small disturbance, and two cones in the fourth aisle (far from
-# the first 20 s of the mission). The tests bind it exactly as graphs/deploy/*.yaml bind graphs/exp8.yaml (only
-# the `base:` line differs), so the deployment files are tested on a mission that stays fixed while the
+# A stand-in for graphs/exp8.yaml with the same block names and ports (robot, base_limiter, disturbance, gnss, imu,
+# pose, stick, operator, obstacles, controller, tracking, rows, clearance, limits), for the deployment tests: the
+# orchard mission on the LIDO serpentine with an operator stop from 6 s to 10 s (exp8's stop comes at 100 s, too
+# late for a test of about 30 s), RTK GNSS and IMU models, a small disturbance, and two cones in the fourth aisle
+# (far from the first 20 s of the mission). The tests bind it exactly as graphs/deploy/*.yaml bind graphs/exp8.yaml
+# (only the `base:` line differs), so the deployment files are tested on a mission that stays fixed while the
 # experiment graph is tuned; deploy_graphs_test checks them against exp8.yaml itself.
 name: field_base
 description: Orchard mission with operator stop (stand-in for the field experiment 8 graph).
@@ -14,6 +14,8 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
+  base_limiter:                # the robot base's own limits, as on the Husky (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
   disturbance:
     type: world.disturbance
     params: {C_d: 0.01}
@@ -68,10 +70,12 @@ wires:
   - robot.pose -> operator.pose
   - obstacles.obstacles -> operator.obstacles
   - stick.stick -> operator.stick
-  - controller.u -> robot.u, limits.u
+  - controller.u -> base_limiter.command, limits.u
+  - base_limiter.u -> robot.u
 log:
   period: 0.01
-  signals: [robot.pose, pose.pose, pose.stale, stick.stick, controller.u, controller.u_a, controller.mapped,
+  signals: [robot.pose, pose.pose, pose.stale, stick.stick, controller.u, base_limiter.u,
+            controller.u_a, controller.mapped,
             controller.e_xy, controller.lambda, controller.epsilon, controller.weights, controller.cbf_active,
             controller.clearance, tracking.e_xy, rows.clearance, rows.crossings]
 metrics:
