@@ -29,8 +29,9 @@ blocks:
       remnant: 0.05                  # Levison's remnant; the graph's seed draws it
       intents:
         # "The moving obstacle ... overtaken" (met first, aisle 1, both going +X): within 3.5 m of it, overtake it
-        # on its right, 0.3 m beyond its safe circle, at 0.6 m/s (it does 0.35 m/s); let go once it is abeam.
-        - {do: pass, when: near, obstacle: Moving, within: 3.5, side: right, margin: 0.3, speed: 0.6}
+        # on its right, 0.4 m beyond its safe circle, at 0.6 m/s (it does 0.35 m/s); let go once it is abeam.
+        # (0.4 m and Obs2's 3.0 m below since the base's limits, issue 14: docs/robustness-exp2.md.)
+        - {do: pass, when: near, obstacle: Moving, within: 3.5, side: right, margin: 0.4, speed: 0.6}
         # Obs1, 0.1 m to the robot's right in aisle 2 (going -X): once in that aisle (Obs1 is 2.8 m from aisle 1's
         # centre), within 4 m of it, slow to 0.3 m/s and pass it on its left (the wider side), 0.3 m beyond its
         # safe circle (the 0.6 m to the tree line with the cone 0.25 m nearer it), then back onto the aisle's
@@ -38,10 +39,10 @@ blocks:
         - {do: release, when: region, x_min: 0, x_max: 30, y_min: 1.6, y_max: 3.8}
         - {do: pass, when: near, obstacle: Obs1, within: 4.0, side: left, margin: 0.3, speed: 0.3}
         - {do: follow, x: 0, y: 2.7, heading: 3.14159, speed: 0.5, duration: 4}
-        # Obs2, inside the near headland turn: within 2.5 m of it, go round the outside of the turn, a right turn
+        # Obs2, inside the near headland turn: within 3.0 m of it, go round the outside of the turn, a right turn
         # at 1.6 m round the cone (1 m beyond its safe circle, for a cone up to 0.35 m off), until heading along
         # the next aisle (+X); then onto that aisle's centre.
-        - {do: shortcut, when: near, obstacle: Obs2, within: 2.5, x: -1.2, y: 3.8, side: right, margin: 1.6,
+        - {do: shortcut, when: near, obstacle: Obs2, within: 3.0, x: -1.2, y: 3.8, side: right, margin: 1.6,
            speed: 0.6, heading: 0}
         - {do: follow, x: 0, y: 5.4, heading: 0, speed: 0.6, duration: 3}
         # Obs3, 0.4 m to the robot's left in aisle 4 (going -X): once in that aisle (Obs3 is 2.3 m from aisle 3's
