@@ -11,7 +11,8 @@ vary:
   tracker_scaled/lyap.k_x: {grid: [0.55, 0.8, 1.2, 2.0]}
   tracker_scaled/lyap.k_psi: {grid: [0.6, 1.7, 3.0]}
   tracker_scaled.c: {grid: [0.3, 0.5, 0.7, 1.0]}
-metrics: [max_abs_u, max_abs_r, e_xy_rms, e_xy_rms_after_40s, e_xy_max_after_40s, lambda_max, lambda_active_s, limits_exceeded_s]
+metrics: [max_abs_u, max_abs_r, max_abs_u_executed, max_abs_r_executed, e_xy_rms, e_xy_rms_after_40s,
+          e_xy_max_after_40s, lambda_max, lambda_active_s, limits_exceeded_s]
 pass:
   - limits_exceeded_s == 0        # never above the Husky's 1 m/s, 2 rad/s
   - e_xy_max_after_40s <= 0.5     # on the path within 40 s
