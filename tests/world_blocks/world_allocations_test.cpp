@@ -19,6 +19,7 @@ blocks:
   command: {type: sources.constant, params: {value: [0.7, 0.1]}}
   push: {type: world.disturbance}
   robot: {type: plant.unicycle}
+  base: {type: plant.base_limiter}
   obstacles:
     type: world.obstacles
     params:
@@ -51,7 +52,8 @@ wires:
   - stick.stick -> operator.stick
   - robot.pose -> operator.pose
   - obstacles.obstacles -> operator.obstacles
-  - command.y -> robot.u, peaks.u
+  - command.y -> base.command, peaks.u
+  - base.u -> robot.u
   - push.d -> robot.d
   - robot.pose -> gnss.pose, imu.pose, rows.pose
   - gnss.position -> localisation.gnss_position
