@@ -152,20 +152,23 @@ TEST(FieldOnLoopback, FollowsStopsAndFailsSafe) {
 
   // 1. The robot follows the reference. Outside the operator's stop and its recovery (the robot drives at most
   //    1 m/s, max_u, to catch up with the reference), the tracking error of the deployed loop stays within
-  //    0.25 m. Why: simulating the same graph gives at most 0.08-0.15 m in these phases over seeds 1-8 (RTK noise
-  //    20 mm per axis at 10 Hz, IMU heading noise on the 0.2 m lever arm, the disturbance); on an idle machine
-  //    the deployment adds two 10 ms ticks of transport and scheduling delay (14 mm at 0.7 m/s), but this test
-  //    also runs on a loaded 2-core CI machine beside compilers, where the three processes can be delayed by
-  //    up to about 0.1 s (0.07 m at 0.7 m/s) plus the trajectory shift that follows: 0.15 + 0.1 m. (An earlier
-  //    version also bounded the deployed error by the simulation's plus 0.07 m; under load that assumed a
-  //    latency the machine does not guarantee, and it failed once at 0.18 against 0.148 + 0.07.)
+  //    0.3 m. Why: simulating the same graph gives at most 0.08-0.19 m in these phases over seeds 1-8 (RTK noise
+  //    20 mm per axis at 10 Hz, IMU heading noise on the 0.2 m lever arm, the disturbance, and since issue 14
+  //    the simulated base's own limits at 10 Hz, plant.base_limiter: 0.08-0.15 m without them); on an idle
+  //    machine the deployment adds two 10 ms ticks of transport and scheduling delay (14 mm at 0.7 m/s), but this
+  //    test also runs on a loaded 2-core CI machine beside compilers, where the three processes can be delayed by
+  //    up to about 0.1 s (0.07 m at 0.7 m/s) plus the trajectory shift that follows: 0.19 + 0.1 m. The recovery
+  //    from the stop, at 1 m/s and 3 m/s^2, lasts to about 21 s (0.17-0.24 m at 20-21 s over the seeds), so the
+  //    second phase starts there. (An earlier version also bounded the deployed error by the simulation's plus
+  //    0.07 m; under load that assumed a latency the machine does not guarantee, and it failed once at 0.18
+  //    against 0.148 + 0.07.)
   const double deploy_before = max_over(robot, exy, robot_row_of_time(2.0), robot_row_of_time(6.0));
-  const double deploy_after = max_over(robot, exy, robot_row_of_time(20.0), robot_row_of_time(22.5));
+  const double deploy_after = max_over(robot, exy, robot_row_of_time(21.0), robot_row_of_time(22.5));
   const double sim_before = max_over(sim, exy, robot_row_of_time(2.0), robot_row_of_time(6.0));
-  const double sim_after = max_over(sim, exy, robot_row_of_time(20.0), robot_row_of_time(22.5));
-  EXPECT_LT(deploy_before, 0.25) << "simulation " << sim_before;
-  EXPECT_LT(deploy_after, 0.25) << "simulation " << sim_after;
-  // ... and it made progress along the path (the simulation is at about x = 14.7 m at 22.5 s).
+  const double sim_after = max_over(sim, exy, robot_row_of_time(21.0), robot_row_of_time(22.5));
+  EXPECT_LT(deploy_before, 0.3) << "simulation " << sim_before;
+  EXPECT_LT(deploy_after, 0.3) << "simulation " << sim_after;
+  // ... and it made progress along the path (the simulation is at about x = 15.6 m at 22.5 s).
   const std::size_t at_kill = row_at_wall(robot, kill_operator);
   ASSERT_LT(at_kill, robot.rows());
   EXPECT_GT(robot["pose.pose[0]"][at_kill], 12.0);
