@@ -10,7 +10,7 @@
 // none is modelled). The defaults are Clearpath's Husky A200 configuration, husky_control/config/control.yaml of
 // husky/husky (ROS 1 branches indigo-devel to noetic-devel): linear.x max_velocity 1.0 m/s, max_acceleration
 // 3.0 m/s^2, angular.z max_velocity 2.0 rad/s, max_acceleration 6.0 rad/s^2; min_* unset, so -max_*.
-// docs/paper.md, "Decisions", D18.
+// docs/paper.md D23.
 #pragma once
 
 #include "blocks/library/types.h"

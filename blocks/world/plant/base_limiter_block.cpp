@@ -11,7 +11,7 @@ namespace trellis {
 namespace {
 
 // Husky's base controller updates at 10 Hz (husky_base control_frequency, ROS 1; controller_manager
-// update_rate, ROS 2): docs/paper.md D18.
+// update_rate, ROS 2): docs/paper.md D23.
 const Rational kHuskyUpdatePeriod = Rational::make(1, 10);
 
 class BaseLimiterBlock final : public Block {
@@ -20,7 +20,8 @@ class BaseLimiterBlock final : public Block {
     read_fields(p, limits_);
     command_ = d.input("command", 2, "commanded [u surge speed (m/s), r yaw rate (rad/s)] (the controller's output)");
     u_ = d.output("u", 2, "executed [u (m/s), r (rad/s)]: the command after the base's limits, held between updates");
-    limited_ = d.output("limited", 2, "[surge limited, yaw rate limited]: 1 where the base changed the command, else 0");
+    limited_ = d.output("limited", 2,
+                        "[surge limited, yaw rate limited]: 1 where the base changed the command, else 0");
     d.discrete_states(2);  // the executed command of the previous update, [u, r]
     d.sample_time(SampleTime::periodic(kHuskyUpdatePeriod));
   }
