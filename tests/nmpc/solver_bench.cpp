@@ -208,10 +208,11 @@ int main(int argc, char** argv) {
     else if (a == "--budget") p.time_budget = next();
     else if (a == "--penalty") p.obstacle_penalty = next();
     else if (a == "--deadlock-study") study = true;
+    else if (a == "--gauss-newton") p.hessian = HessianKind::kGaussNewton;
     else {
       std::fprintf(stderr,
                    "usage: nmpc_bench [--rti] [--trace] [--repeat K] [--step-tolerance X] [--qp-tolerance X] "
-                   "[--max-sqp K] [--budget S] [--penalty W] [--deadlock-study]\n");
+                   "[--max-sqp K] [--budget S] [--penalty W] [--gauss-newton] [--deadlock-study]\n");
       return 2;
     }
   }
@@ -236,10 +237,10 @@ int main(int argc, char** argv) {
       {{-131.6, 8.1 - off}, {1.0, 0.0}},
   };
   const std::vector<sim::Obstacle> centred = {{{10.0, 0.0}, {0.0, 0.0}}};
-  std::printf("nmpc_bench: N %d, T_s %.2f s, N_sub %d, mode %s, max %d SQP iterations, step tolerance %.0e, QP "
-              "tolerance %.0e, budget %.1f ms\n\n",
-              p.horizon, p.sample_time, p.substeps, to_string(p.mode), p.max_sqp_iterations, p.step_tolerance,
-              p.qp_tolerance, p.time_budget * 1e3);
+  std::printf("nmpc_bench: N %d, T_s %.2f s, N_sub %d, mode %s, Hessian %s, max %d SQP iterations, step tolerance "
+              "%.0e, QP tolerance %.0e, budget %.1f ms\n\n",
+              p.horizon, p.sample_time, p.substeps, to_string(p.mode), to_string(p.hessian), p.max_sqp_iterations,
+              p.step_tolerance, p.qp_tolerance, p.time_budget * 1e3);
   if (study) {
     deadlock_study(p);
     return 0;

@@ -31,6 +31,11 @@ class UnicycleRk4 {
   // x+ = F(x, u) and its Jacobians.
   Eigen::Vector3d step(const Eigen::Vector3d& x, const Eigen::Vector2d& u, IntervalJacobians& jac) const;
 
+  // Second derivatives of lambda^T (x+, y+) with respect to (psi, u, r), the only variables the map is nonlinear
+  // in (psi+ is linear): the curvature an exact Hessian of the condensed cost needs, lambda being the adjoint of
+  // the interval's end position (docs/nmpc.md, 3.1).
+  Eigen::Matrix3d position_curvature(double psi, const Eigen::Vector2d& u, const Eigen::Vector2d& lambda) const;
+
   // Full Jacobian d x+ / d x (3x3), assembled from IntervalJacobians.
   static Eigen::Matrix3d state_jacobian(const IntervalJacobians& jac);
 

@@ -19,11 +19,16 @@ CondensedOcp::CondensedOcp(const Params& params)
   list_.resize(static_cast<std::size_t>(std::max(m_max_, 1)));
   X_.setZero(3, N_ + 1);
   c_.setZero(std::max(m_max_, 1));
+  mu_.setZero(std::max(m_max_, 1));
   grad_.setZero(n_);
   hess_.setZero(n_, n_);
   jac_.setZero(std::max(m_max_, 1), n_);
   St_.setZero(n_, 3 * N_);
   res_.setZero(3 * N_);
+  curv_.setZero(n_, n_);
+  trial_.setZero(n_, n_);
+  psi_coef_.setZero(N_ + 1);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
 
   // Constant input part of the Hessian: 2 diag(w_u, w_r) per stage + 2 w_s D^T D, D the first difference with
   // u_{-1} fixed (block tridiagonal: 2 on the diagonal except 1 for the last stage, -1 off the diagonal).
@@ -48,6 +53,7 @@ void CondensedOcp::set_problem(const Problem& problem) {
   u_prev_ = problem.u_prev;
 
   // Constraint list with reachability pruning; stage-major so that rows of early stages come first.
+  mu_.setZero();
   m_ = 0;
   const int count = std::clamp(problem.num_obstacles, 0, p_.max_obstacles);
   const Eigen::Vector2d p0 = x0_.head<2>();
@@ -62,6 +68,10 @@ void CondensedOcp::set_problem(const Problem& problem) {
       }
     }
   }
+}
+
+void CondensedOcp::set_row_multipliers(const Eigen::Ref<const Eigen::VectorXd>& multipliers) {
+  mu_.head(m_) = multipliers.head(m_);
 }
 
 void CondensedOcp::rollout_cost(const Eigen::VectorXd& U, bool derivatives) {
@@ -121,6 +131,79 @@ void CondensedOcp::rollout_cost(const Eigen::VectorXd& U, bool derivatives) {
   }
 }
 
+void CondensedOcp::add_residual_curvature(const Eigen::VectorXd& U) {
+  theta_ = 0.0;
+  if (p_.hessian != HessianKind::kExact) return;
+  // The exact Hessian of J = sum_k l_k(x_k(U)) + input terms is H_GN + C with
+  //   C = sum_{k=0..N-1} G_k^T W_k G_k + sum_{k=1..N} 2 w_psi (cos e_psi,k - 1) g_k g_k^T,
+  // W_k the curvature of the interval map k in (psi_k, u_k, r_k) weighted by the adjoint of its end position
+  // lambda_{k+1} = sum_{j>k} dl_j/dp_j (the positions pass through every later interval with the identity);
+  // for the Lagrangian J - mu^T c the rows add -mu_i dc_i/dp_j = -2 mu_i (p_j - o_i) to dl_j/dp_j,
+  // G_k = d(psi_k, u_k, r_k)/dU and g_k = d psi_k / dU = T_s on r_0..r_{k-1}; the heading chord 4 w sin^2(e/2)
+  // has curvature 2 w cos e where Gauss-Newton takes 2 w. Every row of G_k is a constant pattern, so C is
+  // assembled in O(N^2): psi_coef_(k) collects the psi_k psi_k coefficients, and the r_j r_l entries are T_s^2
+  // times their sum over k > max(j, l).
+  curv_.setZero();
+  psi_coef_.setZero();
+  const double ts = p_.sample_time;
+  Eigen::Vector2d lambda = Eigen::Vector2d::Zero();
+  int row = m_ - 1;  // rows are stage-major
+  for (int k = N_ - 1; k >= 0; --k) {
+    lambda += res_.segment<2>(3 * k);  // dl_{k+1}/dp_{k+1} = 2 (w_x e_x, w_y e_y)
+    for (; row >= 0 && list_[static_cast<std::size_t>(row)].stage == k + 1; --row) {
+      lambda -= (2.0 * mu_(row)) * (X_.col(k + 1).head<2>() - obs_.col(row));  // -mu dc/dp_{k+1}
+    }
+    const double e = X_(2, k + 1) - x_ref_(2, k + 1);
+    psi_coef_(k + 1) += 2.0 * p_.w_psi * (std::cos(e) - 1.0);
+    const Eigen::Matrix3d W = model_.position_curvature(X_(2, k), U.segment<2>(2 * k), lambda);
+    const int iu = 2 * k, ir = 2 * k + 1;
+    curv_(iu, ir) += W(1, 2);
+    curv_(ir, iu) += W(1, 2);
+    curv_(ir, ir) += W(2, 2);
+    if (k == 0) continue;  // psi_0 is fixed
+    psi_coef_(k) += W(0, 0);
+    for (int j = 0; j < k; ++j) {  // d psi_k / d r_j = T_s
+      const int rj = 2 * j + 1;
+      curv_(rj, iu) += ts * W(0, 1);
+      curv_(iu, rj) += ts * W(0, 1);
+      curv_(rj, ir) += ts * W(0, 2);
+      curv_(ir, rj) += ts * W(0, 2);
+    }
+  }
+  double tail = 0.0;  // sum_{k > m} psi_coef_(k), m = max(j, l)
+  for (int m = N_ - 1; m >= 0; --m) {
+    tail += psi_coef_(m + 1);
+    const int rm = 2 * m + 1;
+    for (int j = 0; j <= m; ++j) {
+      const int rj = 2 * j + 1;
+      curv_(rj, rm) += ts * ts * tail;
+      if (j != m) curv_(rm, rj) += ts * ts * tail;
+    }
+  }
+  // An input held at its bound by the gradient (at the bound, the descent direction -g pointing out) keeps its
+  // Gauss-Newton rows: it does not move in the QP, so its curvature is immaterial there, while its part of C can
+  // make the Hessian indefinite on directions the bounds exclude anyway (seen on the approach from far off, where
+  // u and r sit at their bounds over most of the horizon). "At the bound" allows 1e-6 of it: the interior-point
+  // QP leaves its steps that far inside.
+  for (int i = 0; i < n_; ++i) {
+    const double bound = (i % 2 == 0) ? p_.u_max : p_.r_max;
+    if (std::abs(U(i)) >= (1.0 - 1e-6) * bound && grad_(i) * U(i) < 0.0) {
+      curv_.row(i).setZero();
+      curv_.col(i).setZero();
+    }
+  }
+  // Largest theta that keeps the QP convex with a margin: (1 - margin) H_GN + theta C positive definite.
+  for (double theta = 1.0; theta >= 0.1; theta *= 0.5) {
+    trial_ = (1.0 - kHessianMargin) * hess_ + theta * curv_;
+    llt_.compute(trial_);
+    if (llt_.info() == Eigen::Success) {
+      theta_ = theta;
+      hess_ += theta * curv_;
+      return;
+    }
+  }
+}
+
 void CondensedOcp::input_terms(const Eigen::VectorXd& U, bool derivatives) {
   double input_cost = 0.0;
   for (int k = 0; k < N_; ++k) {
@@ -172,6 +255,7 @@ double CondensedOcp::linearize(const Eigen::VectorXd& U) {
   rollout_cost(U, true);
   input_terms(U, true);
   constraint_terms(true);
+  add_residual_curvature(U);  // after the gradient is complete: it tells which bounds hold
   return merit();
 }
 

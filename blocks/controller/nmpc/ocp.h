@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "blocks/controller/nmpc/model.h"
@@ -41,9 +42,13 @@ class CondensedOcp {
   // Takes x0, references, u_prev and obstacles, and builds the constraint list. The problem must be finite.
   void set_problem(const Problem& problem);
 
+  // Multipliers of the constraint rows (>= 0, one per row of the current list) whose curvature through the
+  // dynamics enters the next linearize()'s Hessian; set_problem() clears them.
+  void set_row_multipliers(const Eigen::Ref<const Eigen::VectorXd>& multipliers);
+
   // Value only: rollout, cost, constraints. Returns the merit.
   double evaluate(const Eigen::VectorXd& U);
-  // Value plus cost gradient, Gauss-Newton Hessian of J, constraint Jacobian. Returns the merit.
+  // Value plus cost gradient, the QP's Hessian of J (Params::hessian), constraint Jacobian. Returns the merit.
   double linearize(const Eigen::VectorXd& U);
 
   double cost() const { return cost_; }
@@ -52,7 +57,15 @@ class CondensedOcp {
   double max_violation() const { return max_violation_; }  // max_i (r_safe - ||p_k - p_o||)^+ [m]
 
   const Eigen::VectorXd& gradient() const { return grad_; }
-  const Eigen::MatrixXd& hessian() const { return hess_; }  // Gauss-Newton; exact for the input terms
+  // The QP's Hessian: H_GN + theta C, with C the residual curvature of the Lagrangian J - mu^T c (second
+  // derivatives of the rollout weighted by the adjoints of the cost and of the rows' multipliers mu, and the
+  // heading chord's curvature; the rows' own curvature in position, -2 mu dp^T dp, is left out: it is negative
+  // semidefinite, the non-convexity of avoidance, and a QP cannot take it) and theta = curvature_weight() the largest
+  // of 1, 1/2, 1/4, 1/8, 0 for which H_GN + theta C >= kHessianMargin H_GN (positive definite with a margin).
+  // theta = 1 is the exact Hessian of J; theta = 0 (always for HessianKind::kGaussNewton) is Gauss-Newton.
+  const Eigen::MatrixXd& hessian() const { return hess_; }
+  double curvature_weight() const { return theta_; }
+  static constexpr double kHessianMargin = 1e-2;
   int num_constraints() const { return m_; }
   auto constraints() const { return c_.head(m_); }
   auto jacobian() const { return jac_.topRows(m_); }
@@ -66,6 +79,8 @@ class CondensedOcp {
   void rollout_cost(const Eigen::VectorXd& U, bool derivatives);
   void input_terms(const Eigen::VectorXd& U, bool derivatives);
   void constraint_terms(bool derivatives);
+  // Adds theta C to hess_ (the Gauss-Newton Hessian on entry), theta as documented at hessian().
+  void add_residual_curvature(const Eigen::VectorXd& U);
 
   Params p_;
   UnicycleRk4 model_;
@@ -84,12 +99,18 @@ class CondensedOcp {
   Eigen::Matrix3Xd X_;
   double cost_ = 0.0, penalty_term_ = 0.0, max_violation_ = 0.0;
   Eigen::VectorXd c_;        // m_max
+  Eigen::VectorXd mu_;       // m_max, row multipliers for the Hessian
   Eigen::VectorXd grad_;     // n
   Eigen::MatrixXd hess_;     // n x n
   Eigen::MatrixXd hess_in_;  // n x n, constant input part
   Eigen::MatrixXd jac_;      // m_max x n
   Eigen::MatrixXd St_;       // n x 3N
   Eigen::VectorXd res_;      // 3N weighted state residual derivative factors
+  Eigen::MatrixXd curv_;     // n x n, C of hessian()
+  Eigen::MatrixXd trial_;    // n x n, the positive-definiteness test matrix
+  Eigen::VectorXd psi_coef_; // N + 1: d^2 J / d psi_k^2 beyond Gauss-Newton, k = 0..N
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  double theta_ = 0.0;
 };
 
 }  // namespace trellis::nmpc

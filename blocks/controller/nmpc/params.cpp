@@ -92,7 +92,10 @@ const std::vector<ParamSpec>& param_specs() {
     std::vector<ParamSpec> s;
     for (const Field& f : fields()) s.push_back(f.spec);
     s.push_back(param::choice("mode", to_string(Params{}.mode), {"sqp", "rti"},
-                              "sqp: SQP to convergence (or the caps); rti: one Gauss-Newton QP step per call"));
+                              "sqp: SQP to convergence (or the caps); rti: one QP step per call"));
+    s.push_back(param::choice("hessian", to_string(Params{}.hessian), {"exact", "gauss_newton"},
+                              "the QP's Hessian: exact (the cost's residual curvature included, convexified "
+                              "towards Gauss-Newton where it is not positive definite) or gauss_newton"));
     return s;
   }();
   return specs;
@@ -107,6 +110,7 @@ void read_params(const trellis::Params& values, Params& out) {
     }
   }
   out.mode = values.text("mode") == "rti" ? Mode::kRti : Mode::kSqp;
+  out.hessian = values.text("hessian") == "gauss_newton" ? HessianKind::kGaussNewton : HessianKind::kExact;
 }
 
 std::string Params::validate() const {
@@ -128,6 +132,9 @@ std::string Params::cross_field_errors() const {
         << ": expected w_s > 0, or both w_u > 0 and w_r > 0 (the QP Hessian must be positive definite)\n";
   }
   if (mode != Mode::kSqp && mode != Mode::kRti) out << "mode: expected sqp or rti\n";
+  if (hessian != HessianKind::kExact && hessian != HessianKind::kGaussNewton) {
+    out << "hessian: expected exact or gauss_newton\n";
+  }
   if (call_period != 0.0) {
     const double span = horizon * sample_time;
     if (!(call_period > 0.0 && call_period <= span)) {
@@ -138,6 +145,14 @@ std::string Params::cross_field_errors() const {
   std::string errors = out.str();
   if (!errors.empty()) errors.pop_back();
   return errors;
+}
+
+const char* to_string(HessianKind hessian) {
+  switch (hessian) {
+    case HessianKind::kExact: return "exact";
+    case HessianKind::kGaussNewton: return "gauss_newton";
+  }
+  return "?";
 }
 
 const char* to_string(Mode mode) {

@@ -21,6 +21,12 @@ enum class Mode {
   kRti,  // real-time iteration: exactly one Gauss-Newton QP step per call, full step, no line search.
 };
 
+// The QP's Hessian (docs/nmpc.md, 3.1).
+enum class HessianKind {
+  kExact,        // exact Hessian of the cost (residual curvature included), convexified towards Gauss-Newton
+  kGaussNewton,  // 2 J_r^T W J_r plus the input terms: positive definite, but poor far from the reference
+};
+
 struct Params {
   // Discretisation: single shooting over N intervals of T_s, RK4 with N_sub sub-steps per interval.
   int horizon = 15;          // N [-]
@@ -47,6 +53,7 @@ struct Params {
 
   // Solver.
   Mode mode = Mode::kSqp;
+  HessianKind hessian = HessianKind::kExact;
   // Time between successive solve() calls [s]; 0 means sample_time. The warm start (and the fallback) is the
   // previous solution shifted by this much (linear interpolation between stages, the last input repeated).
   double call_period = 0.0;
@@ -76,5 +83,6 @@ const std::vector<ParamSpec>& param_specs();
 void read_params(const trellis::Params& values, Params& out);
 
 const char* to_string(Mode mode);
+const char* to_string(HessianKind hessian);
 
 }  // namespace trellis::nmpc

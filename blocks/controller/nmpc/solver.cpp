@@ -47,12 +47,15 @@ Solver::Solver(const Params& params)
       ocp_(params),
       qp_(2 * params.horizon, params.horizon * params.max_obstacles) {
   U_.setZero(n_);
+  step_.setZero(n_);
+  soc_step_.setZero(n_);
   trial_.setZero(n_);
   prev_.setZero(n_);
   inputs_.setZero(n_);
   lower_.setZero(n_);
   upper_.setZero(n_);
   b_.setZero(std::max(ocp_.max_constraints(), 1));
+  soc_b_.setZero(std::max(ocp_.max_constraints(), 1));
   bound_max_.setZero(n_);
   for (int k = 0; k < N_; ++k) bound_max_.segment<2>(2 * k) << p_.u_max, p_.r_max;
   states_.setZero(3, N_ + 1);
@@ -121,6 +124,33 @@ void Solver::shifted_previous(Eigen::VectorXd& out) const {
     const int a = std::min(i, N_ - 1), b = std::min(i + 1, N_ - 1);
     out.segment<2>(2 * k) = (1.0 - w) * prev_.segment<2>(2 * a) + w * prev_.segment<2>(2 * b);
   }
+}
+
+bool Solver::second_order_correction(const QpSettings& settings, double phi_target, Result& r) {
+  // Called right after the rejected full step U + d was evaluated, so ocp_.constraints() = c(U + d) while the
+  // gradient, Hessian and Jacobian are still U's. The full step can raise the L1 merit only through the
+  // curvature of the constraints, which the QP's linearisation c(U) + A d misses (the Maratos effect: near a
+  // solution on an obstacle constraint, every step is rejected and the SQP stalls). The corrected QP asks for
+  // c(U + d) + A (d_soc - d) >= 0, i.e. A d_soc + s >= A d - c(U + d), and its step is accepted against the
+  // full step's sufficient-decrease target.
+  const int m = ocp_.num_constraints();
+  const Eigen::VectorXd& d = step_;
+  soc_b_.head(m).noalias() = ocp_.jacobian() * d;
+  soc_b_.head(m) -= ocp_.constraints();
+  const QpStatus qstat = qp_.solve(ocp_.hessian(), ocp_.gradient(), lower_, upper_, ocp_.jacobian(), soc_b_.head(m),
+                                   p_.obstacle_penalty, settings);
+  ++r.corrections;
+  r.qp_iterations += qp_.iterations();
+  if (observer_ != nullptr) {
+    observer_(observer_user_, QpSnapshot{ocp_.hessian(), ocp_.gradient(), lower_, upper_, ocp_.jacobian(),
+                                         soc_b_.head(m), p_.obstacle_penalty, qstat, qp_});
+  }
+  if (qstat != QpStatus::kSolved) return false;
+  soc_step_ = qp_.d();
+  if (!soc_step_.allFinite()) return false;
+  trial_ = U_ + soc_step_;
+  clip(trial_);
+  return ocp_.evaluate(trial_) <= phi_target;
 }
 
 void Solver::apply_fallback(const Problem& pb, bool checkable, Result& r) {
@@ -231,7 +261,10 @@ Result Solver::solve(const Problem& pb) {
       status = Status::kQpFailed;
       break;
     }
-    const Eigen::VectorXd& d = qp_.d();
+    step_ = qp_.d();
+    const Eigen::VectorXd& d = step_;
+    // The next linearisation's Hessian is the Lagrangian's at these multipliers (the SQP's multiplier update).
+    if (m > 0) ocp_.set_row_multipliers(qp_.lambda_rows());
     r.step_norm = d.lpNorm<Eigen::Infinity>();
     if (!std::isfinite(r.step_norm)) {
       status = Status::kQpFailed;
@@ -270,6 +303,10 @@ Result Solver::solve(const Problem& pb) {
         accepted = true;
         break;
       }
+      if (alpha == 1.0 && m > 0 && second_order_correction(qs, phi + p_.armijo * slope, r)) {
+        accepted = true;
+        break;
+      }
       alpha *= 0.5;
       if (Clock::now() >= deadline) {
         timed_out = true;
@@ -277,10 +314,18 @@ Result Solver::solve(const Problem& pb) {
       }
     }
     if (!accepted) {
-      // A slope at rounding level means U is stationary already.
-      status = (-slope <= 1e-12 * (1.0 + std::abs(phi))) ? Status::kSolved
-               : timed_out                                ? Status::kTimeout
-                                                          : Status::kLineSearchFailed;
+      // A predicted change at rounding level of phi means U is stationary to what the merit can tell apart: the
+      // interior-point QP leaves each bound it holds a distance ~ mu / lambda inside, which costs ~ mu, as much
+      // as such a step gains, so the merit cannot arbitrate. The step is the QP's correction towards the KKT
+      // point (it removes the stationarity residual H d); take it in full and stop.
+      if (-slope <= 1e-12 * (1.0 + std::abs(phi))) {
+        U_ += d;
+        clip(U_);
+        ++r.accepted_steps;
+        status = Status::kSolved;
+      } else {
+        status = timed_out ? Status::kTimeout : Status::kLineSearchFailed;
+      }
       break;
     }
     U_.swap(trial_);

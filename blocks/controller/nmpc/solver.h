@@ -42,9 +42,10 @@ struct Result {
   Eigen::Vector2d u0 = Eigen::Vector2d::Zero();  // the input to apply now, [u, r]
   Status status = Status::kSolved;
   Fallback fallback = Fallback::kNone;
-  int sqp_iterations = 0;   // QPs solved
+  int sqp_iterations = 0;   // QPs solved (SQP steps; second-order corrections apart)
+  int corrections = 0;      // second-order corrections (an extra QP each) after a rejected full step
   int accepted_steps = 0;   // SQP steps accepted by the line search
-  int qp_iterations = 0;    // interior-point iterations, summed over the QPs
+  int qp_iterations = 0;    // interior-point iterations, summed over all QPs (corrections included)
   int num_constraints = 0;  // obstacle constraint rows after reachability pruning
   double solve_time = 0.0;  // wall clock of the whole call [s]
   double cost = 0.0;        // J (45) of the returned trajectory (NaN if the reference is not finite)
@@ -120,6 +121,9 @@ class Solver {
   void shifted_previous(Eigen::VectorXd& out) const;
   void clip(Eigen::VectorXd& U) const;
   void apply_fallback(const Problem& pb, bool checkable, Result& r);
+  // After a rejected full step: re-solves the QP with the constraints' curvature along the step, and returns
+  // whether the corrected step reaches phi_target (then trial_ holds it).
+  bool second_order_correction(const QpSettings& settings, double phi_target, Result& r);
 
   Params p_;
   int N_, n_;
@@ -130,7 +134,7 @@ class Solver {
   QpObserver observer_ = nullptr;
   void* observer_user_ = nullptr;
 
-  Eigen::VectorXd U_, trial_, prev_, inputs_, lower_, upper_, b_, bound_max_;
+  Eigen::VectorXd U_, step_, soc_step_, trial_, prev_, inputs_, lower_, upper_, b_, soc_b_, bound_max_;
   Eigen::Matrix3Xd states_;
   bool has_prev_ = false;
   double plan_age_ = 0.0;  // how far prev_ has been shifted since it was computed [s]
