@@ -193,8 +193,20 @@ TEST(NmpcBlock, InputsStayWithinTheBoundsFromTenMetresOffTheReference) {
   const MetricsReport m = loop.report();
   EXPECT_EQ(metric(m, "solver_failures"), 0.0);
   EXPECT_EQ(metric(m, "nmpc_calls"), 2500.0);
-  // Far from the reference the Gauss-Newton SQP converges only linearly (large residuals), so many calls of the
-  // approach stop at the 10-iteration cap and apply their last, improving iterate (docs/nmpc.md, section 8).
+  // Every call converges within the 10-iteration cap: with residuals of metres the Gauss-Newton Hessian misses
+  // curvature as large as what it keeps, the exact one does not (docs/nmpc.md, 3.1).
+  EXPECT_EQ(metric(m, "nmpc_max_iterations"), 0.0);
+  EXPECT_LE(metric(m, "nmpc_sqp_iterations_max"), 5.0);
+}
+
+TEST(NmpcBlock, TheGaussNewtonHessianStallsOnTheSameApproach) {
+  // The cause the exact Hessian removes, pinned down: the same 10 m approach with hessian: gauss_newton converges
+  // only linearly while far off, and hundreds of calls stop at the cap (they apply their last, improving iterate).
+  Loop loop("{waypoints: [[0, 10], [60, 10]]}", det("{hessian: gauss_newton}"), {0, 0, 0, 0, 0}, {0.0, 0.0, 0.0});
+  for (int k = 0; k < 1000; ++k) loop.tick(k * 0.01, k);
+  const MetricsReport m = loop.report();
+  EXPECT_EQ(metric(m, "solver_failures"), 0.0);
+  EXPECT_GT(metric(m, "nmpc_max_iterations"), 100.0);
   RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
 }
 

@@ -154,8 +154,38 @@ TEST(NmpcGraphs, TheSharedControllerIsSwappedByOneIncludeLine) {
   EXPECT_GT(metric(m, "nmpc_calls_with_obstacle_rows"), 0.0);
 }
 
+// Moving obstacles reach the NMPC through nmpc_shared_controller.yaml with their velocities ([x, y, vx, vy, r_safe]
+// per slot of world.obstacles, sampled by obstacles_in) and are predicted over the horizon with constant velocity
+// (control.nmpc, p_o + k T_s v_o): the campaigns run it on exp7's and exp2a's scenes with obstacles at 0.2-0.5 m/s.
+// The example of the swap above with its cone replaced by an obstacle coming head-on at 0.5 m/s, 0.3 m beside the
+// line (its safe circle covers the line). Measured with the velocities zeroed in control.nmpc (no prediction):
+// the robot enters the safe circle by 4.1 cm and swings 3.7 m off the line; with the prediction -0.3 cm (the
+// constraint holds at the 0.1 s knots only) and 1.76 m.
+TEST(NmpcGraphs, TheSharedControllerPredictsMovingObstacles) {
+  std::string yaml = read("graphs/examples/shared_control_line.yaml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  };
+  replace("../subsystems/shared_controller.yaml", "../subsystems/nmpc_shared_controller.yaml");
+  replace("type: sources.constant\n    params: {value: [22, 0, 0, 0, 0.6]}",
+          "type: world.obstacles\n    params: {moving: [[30, 0.3, -0.5, 0, 0.6, 0]]}");
+  replace("  - obstacles.y -> controller.obstacles", "  - obstacles.obstacles -> controller.obstacles");
+  const MetricsReport m = run_text(yaml, "moving", "graphs/examples",
+                                   {"controller/tracker/nmpc.enforce_time_budget=false", "clock.duration=50"});
+  EXPECT_EQ(std::get<std::string>(*m.find("status")), "completed");
+  EXPECT_EQ(metric(m, "solver_failures"), 0.0);
+  EXPECT_GT(metric(m, "nmpc_calls_with_obstacle_rows"), 0.0);
+  EXPECT_GT(metric(m, "min_obstacle_clearance"), -0.02);  // to the moving obstacle's 0.6 m safe circle
+  EXPECT_LT(metric(m, "e_xy_max_after_20s"), 2.5);         // went round it, not away from where it will be
+  RecordProperty("min_obstacle_clearance_m", std::to_string(metric(m, "min_obstacle_clearance")));
+  RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
+}
+
 // Exp 3 (graphs/exp3.yaml, built on exp1.yaml): the first 60 s, the 10 m approach and the first headland turn,
-// the part where the SQP works hardest (calls at the iteration cap while far off; docs/nmpc.md section 8).
+// the part where the SQP works hardest (far off; before the exact Hessian 718 of exp3's 18001 calls stopped at the
+// iteration cap, all in these 60 s; docs/nmpc.md section 8). Issue 14's goal: at most 0.1 % of the calls.
 TEST(NmpcGraphs, Exp3RunsWithoutSolverFailuresAndWithinTheBounds) {
   const MetricsReport m = run_file("graphs/exp3.yaml", {"clock.duration=60"});
   EXPECT_EQ(std::get<std::string>(*m.find("status")), "completed");
@@ -172,6 +202,8 @@ TEST(NmpcGraphs, Exp3RunsWithoutSolverFailuresAndWithinTheBounds) {
   EXPECT_LT(metric(m, "e_xy_max_after_40s"), 0.2);         // the turn needs 0.52 rad/s > r_max
   EXPECT_LT(metric(m, "e_xy_max_after_40s_nmpc10"), 0.2);
   EXPECT_EQ(metric(m, "lambda_max"), 1.0);
+  EXPECT_LE(metric(m, "nmpc_max_iterations"), 0.001 * metric(m, "nmpc_calls"));
+  EXPECT_LE(metric(m, "paper_rate_nmpc_max_iterations"), 0.001 * metric(m, "paper_rate_nmpc_calls"));
   RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
 }
 
@@ -191,6 +223,7 @@ TEST(NmpcGraphs, Exp4RunsWithoutSolverFailuresPastEveryObstacle) {
   EXPECT_GT(metric(m, "finished_s"), 0.0);  // reached the end of the reference: no deadlock
   EXPECT_EQ(metric(m, "lambda_active_s"), 0.0);
   EXPECT_EQ(metric(m, "cbf_active_s"), 0.0);
+  EXPECT_LE(metric(m, "nmpc_max_iterations"), 0.001 * metric(m, "nmpc_calls"));  // issue 14's goal
   RecordProperty("min_obstacle_clearance_m", std::to_string(metric(m, "min_obstacle_clearance")));
   RecordProperty("calls_at_iteration_cap", std::to_string(metric(m, "nmpc_max_iterations")));
 }

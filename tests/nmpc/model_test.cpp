@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Cholesky>
+
 #include "blocks/controller/nmpc/model.h"
 #include "blocks/controller/nmpc/ocp.h"
 #include "tests/nmpc/reference.h"
@@ -109,6 +111,40 @@ TEST(NmpcModel, IntervalJacobiansMatchDualNumbersAndCentralDifferences) {
   }
   EXPECT_LT(worst_fd, 1e-8);  // central differences, h = 1e-6: truncation ~1e-12, rounding ~1e-9
   EXPECT_LT(worst_dual, 1e-14);
+}
+
+TEST(NmpcModel, PositionCurvatureMatchesCentralDifferencesOfTheJacobians) {
+  // position_curvature() = d^2 (lambda^T p+) / d(psi, u, r)^2; the first derivatives it differentiates are exact
+  // (previous test), so central differences of them check it to truncation level.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const UnicycleRk4 model(0.1, 5);
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d x(5 * uni(rng), 5 * uni(rng), 4 * uni(rng));
+    const Eigen::Vector2d u(uni(rng), (trial % 10 == 0) ? 0.0 : 2 * uni(rng));
+    const Eigen::Vector2d lambda(10 * uni(rng), 10 * uni(rng));
+    // lambda^T d p+/d(psi, u, r) as a function of (psi, u, r).
+    auto first = [&](const Eigen::Vector3d& v) {
+      IntervalJacobians jac;
+      model.step(Eigen::Vector3d(x(0), x(1), v(0)), Eigen::Vector2d(v(1), v(2)), jac);
+      return Eigen::Vector3d(lambda.dot(jac.dp_dpsi), lambda.dot(jac.B.col(0).head<2>()),
+                             lambda.dot(jac.B.col(1).head<2>()));
+    };
+    const Eigen::Vector3d v(x(2), u(0), u(1));
+    Eigen::Matrix3d fd;
+    const double h = 1e-6;
+    for (int i = 0; i < 3; ++i) {
+      Eigen::Vector3d vp = v, vm = v;
+      vp(i) += h;
+      vm(i) -= h;
+      fd.col(i) = (first(vp) - first(vm)) / (2 * h);
+    }
+    const Eigen::Matrix3d W = model.position_curvature(x(2), u, lambda);
+    EXPECT_EQ((W - W.transpose()).lpNorm<Eigen::Infinity>(), 0.0);
+    worst = std::max(worst, (W - fd).lpNorm<Eigen::Infinity>() / (1.0 + fd.lpNorm<Eigen::Infinity>()));
+  }
+  EXPECT_LT(worst, 1e-8);
 }
 
 class NmpcOcpDerivatives : public ::testing::TestWithParam<int> {};
@@ -262,6 +298,106 @@ TEST(NmpcOcp, GaussNewtonHessianIsTheExactHessianAtZeroResidual) {
   }
   EXPECT_LT((H - fd).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + H.lpNorm<Eigen::Infinity>()));
   EXPECT_LT((H - H.transpose()).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+// Central differences of the gradient of the Lagrangian J - mu^T c (c the listed rows) at U.
+Eigen::MatrixXd lagrangian_hessian_fd(CondensedOcp& ocp, const Eigen::VectorXd& U, const Eigen::VectorXd& mu) {
+  const int n = static_cast<int>(U.size());
+  Eigen::MatrixXd fd(n, n);
+  const double h = 1e-6;
+  auto gradient = [&](const Eigen::VectorXd& V) {
+    ocp.linearize(V);
+    Eigen::VectorXd g = ocp.gradient();
+    if (ocp.num_constraints() > 0) g -= ocp.jacobian().transpose() * mu;
+    return g;
+  };
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd up = U, dn = U;
+    up(i) += h;
+    dn(i) -= h;
+    fd.col(i) = (gradient(up) - gradient(dn)) / (2 * h);
+  }
+  return 0.5 * (fd + fd.transpose());
+}
+
+TEST(NmpcOcp, ExactHessianIsTheLagrangiansButForTheRowsOwnCurvature) {
+  // Away from the reference (residuals of up to a metre) and with obstacle rows priced by multipliers, the QP's
+  // Hessian with curvature weight 1 is the Hessian of J - mu^T c except for the rows' own curvature in position,
+  // -2 mu_i dp_k^T dp_k, which is left out by design (ocp.h). Central differences of the gradient decide.
+  Params p;
+  p.max_obstacles = 3;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  CondensedOcp ocp(p);
+  int exact = 0, with_rows = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Problem pb = random_problem(p, rng, 3);
+    for (int k = 1; k <= p.horizon; ++k) pb.x_ref[k].head<2>() += Eigen::Vector2d(0.5, -0.5) * (trial % 3);
+    ocp.set_problem(pb);
+    const int m = ocp.num_constraints();
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(std::max(m, 1));
+    for (int i = 0; i < m; ++i) mu(i) = 5.0 * uni(rng);
+    ocp.set_row_multipliers(mu.head(m));
+    const Eigen::VectorXd U = random_inputs(p, rng);  // strictly inside the bounds: no input is held
+    ocp.linearize(U);
+    const Eigen::MatrixXd H = ocp.hessian();
+    const double theta = ocp.curvature_weight();
+    const Eigen::MatrixXd St = ocp.state_sensitivities();
+    Eigen::MatrixXd expected = lagrangian_hessian_fd(ocp, U, mu.head(m));
+    for (int i = 0; i < m; ++i) {
+      const int c = 3 * (ocp.constraint(i).stage - 1);
+      expected += 2.0 * mu(i) * (St.col(c) * St.col(c).transpose() + St.col(c + 1) * St.col(c + 1).transpose());
+    }
+    if (theta != 1.0) continue;  // convexified: the next test
+    ++exact;
+    with_rows += m > 0;
+    EXPECT_LT((H - expected).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + H.lpNorm<Eigen::Infinity>())) << trial;
+    EXPECT_EQ((H - H.transpose()).lpNorm<Eigen::Infinity>(), 0.0);
+  }
+  EXPECT_GE(exact, 10);
+  EXPECT_GT(with_rows, 0);
+}
+
+TEST(NmpcOcp, ConvexifiedHessianStaysPositiveDefiniteFarFromTheReference) {
+  // From 10 m off the reference with the inputs at their bounds (the exp1/exp3 start) the exact Hessian is
+  // indefinite; what the QP gets is H_GN + theta C with theta < 1 where needed, never less than kHessianMargin
+  // H_GN, and Gauss-Newton's rows for the inputs the gradient holds at a bound.
+  Params p;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  CondensedOcp ocp(p);
+  Params gn_params = p;
+  gn_params.hessian = HessianKind::kGaussNewton;
+  CondensedOcp gn(gn_params);
+  int reduced = 0, held_rows_checked = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Problem pb = random_problem(p, rng, 0);
+    const Eigen::Vector2d offset(10.0 * uni(rng), 10.0 * uni(rng));
+    for (int k = 0; k <= p.horizon; ++k) pb.x_ref[k].head<2>() += offset;
+    Eigen::VectorXd U = random_inputs(p, rng);
+    for (int i = 0; i < U.size(); ++i) {
+      if (trial % 2 == 0 && uni(rng) > 0.0) U(i) = (i % 2 == 0 ? p.u_max : p.r_max) * (uni(rng) > 0.0 ? 1.0 : -1.0);
+    }
+    ocp.set_problem(pb);
+    gn.set_problem(pb);
+    ocp.linearize(U);
+    gn.linearize(U);
+    const double theta = ocp.curvature_weight();
+    reduced += theta < 1.0;
+    const Eigen::MatrixXd margin = ocp.hessian() - CondensedOcp::kHessianMargin * gn.hessian();
+    Eigen::LLT<Eigen::MatrixXd> llt(margin);
+    EXPECT_EQ(llt.info(), Eigen::Success) << "trial " << trial << " theta " << theta;
+    for (int i = 0; i < U.size(); ++i) {
+      const double bound = (i % 2 == 0) ? p.u_max : p.r_max;
+      if (std::abs(U(i)) == bound && ocp.gradient()(i) * U(i) < 0.0) {
+        EXPECT_EQ((ocp.hessian().row(i) - gn.hessian().row(i)).lpNorm<Eigen::Infinity>(), 0.0);
+        ++held_rows_checked;
+      }
+    }
+  }
+  EXPECT_GT(reduced, 0);  // the convexification was needed
+  EXPECT_GT(held_rows_checked, 0);
+  RecordProperty("calls_with_reduced_curvature_weight", reduced);
 }
 
 }  // namespace
