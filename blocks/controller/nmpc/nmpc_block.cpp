@@ -329,7 +329,8 @@ BlockType nmpc_type() {
           "NMPC trajectory tracker with obstacle constraints (Sec. IV-E, Eqs. (44)-(46), Table II).",
           "Single-shooting NMPC over the unicycle: horizon N intervals of T_s, RK4 with N_sub sub-steps, cost (45) "
           "with Table II's weights, hard input bounds |u| <= u_max, |r| <= r_max, and ||p_k - p_o,k||^2 >= r_safe^2 "
-          "for every present obstacle within reach (soft, exact L1 penalty), solved by a Gauss-Newton SQP with a "
+          "for every present obstacle within reach (soft, exact L1 penalty), solved by an SQP (exact Hessian of the "
+          "Lagrangian, convexified; second-order correction) with a "
           "dense interior-point QP, warm-started from the previous plan shifted by the block's period "
           "(docs/nmpc.md). Inputs: pose; window = [T_s, (x_d, y_d, psi_d, u_d, r_d) for k = 0..N] from "
           "reference.waypoints_horizon (its first element must equal stage_period, else every call is invalid "

@@ -94,7 +94,7 @@ const std::vector<ParamSpec>& param_specs() {
     s.push_back(param::choice("mode", to_string(Params{}.mode), {"sqp", "rti"},
                               "sqp: SQP to convergence (or the caps); rti: one QP step per call"));
     s.push_back(param::choice("hessian", to_string(Params{}.hessian), {"exact", "gauss_newton"},
-                              "the QP's Hessian: exact (the cost's residual curvature included, convexified "
+                              "the QP's Hessian: exact (the Lagrangian's residual curvature included, convexified "
                               "towards Gauss-Newton where it is not positive definite) or gauss_newton"));
     return s;
   }();

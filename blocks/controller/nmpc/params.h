@@ -18,7 +18,7 @@ inline constexpr int kMaxSubsteps = 100;
 
 enum class Mode {
   kSqp,  // SQP iterated to convergence (or to the iteration / time caps), Armijo line search on the L1 merit.
-  kRti,  // real-time iteration: exactly one Gauss-Newton QP step per call, full step, no line search.
+  kRti,  // real-time iteration: exactly one QP step per call, full step, no line search.
 };
 
 // The QP's Hessian (docs/nmpc.md, 3.1).

@@ -1,6 +1,7 @@
 #pragma once
-// NMPC baseline of the paper (Sec. IV-E): the condensed OCP of ocp.h solved by a Gauss-Newton SQP with an L1
-// exact-penalty merit and Armijo backtracking, each QP solved by the dense interior-point method of qp.h.
+// NMPC baseline of the paper (Sec. IV-E): the condensed OCP of ocp.h solved by an SQP (the Hessian of ocp.h: the
+// Lagrangian's, convexified) with an L1 exact-penalty merit, Armijo backtracking and a second-order correction,
+// each QP solved by the dense interior-point method of qp.h.
 // Real-time contract: after construction, solve() allocates nothing, is capped in SQP iterations, QP iterations
 // and wall-clock time, never throws, and always returns an input within the bounds (the solution, or a fallback:
 // the shifted previous solution if it is still valid, else a stop). See docs/nmpc.md.
@@ -21,7 +22,8 @@ namespace trellis::nmpc {
 // fallback_clearance_tolerance or no worse than the warm start's; otherwise the shifted previous solution if it is
 // still valid, else a stop.
 enum class Status {
-  kSolved,            // SQP converged (||d||_inf <= step_tolerance); in RTI mode: the one QP step was taken
+  kSolved,            // SQP converged (||d||_inf <= step_tolerance, or a step whose merit change is at rounding
+                      // level, taken); in RTI mode: the one QP step was taken
   kMaxIterations,     // max_sqp_iterations QPs solved without convergence
   kTimeout,           // time_budget exceeded
   kLineSearchFailed,  // no sufficient decrease down to min_step
