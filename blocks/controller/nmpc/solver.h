@@ -1,6 +1,7 @@
 #pragma once
-// NMPC baseline of the paper (Sec. IV-E): the condensed OCP of ocp.h solved by a Gauss-Newton SQP with an L1
-// exact-penalty merit and Armijo backtracking, each QP solved by the dense interior-point method of qp.h.
+// NMPC baseline of the paper (Sec. IV-E): the condensed OCP of ocp.h solved by an SQP (the Hessian of ocp.h: the
+// Lagrangian's, convexified) with an L1 exact-penalty merit, Armijo backtracking and a second-order correction,
+// each QP solved by the dense interior-point method of qp.h.
 // Real-time contract: after construction, solve() allocates nothing, is capped in SQP iterations, QP iterations
 // and wall-clock time, never throws, and always returns an input within the bounds (the solution, or a fallback:
 // the shifted previous solution if it is still valid, else a stop). See docs/nmpc.md.
@@ -21,7 +22,8 @@ namespace trellis::nmpc {
 // fallback_clearance_tolerance or no worse than the warm start's; otherwise the shifted previous solution if it is
 // still valid, else a stop.
 enum class Status {
-  kSolved,            // SQP converged (||d||_inf <= step_tolerance); in RTI mode: the one QP step was taken
+  kSolved,            // SQP converged (||d||_inf <= step_tolerance, or a step whose merit change is at rounding
+                      // level, taken); in RTI mode: the one QP step was taken
   kMaxIterations,     // max_sqp_iterations QPs solved without convergence
   kTimeout,           // time_budget exceeded
   kLineSearchFailed,  // no sufficient decrease down to min_step
@@ -42,9 +44,10 @@ struct Result {
   Eigen::Vector2d u0 = Eigen::Vector2d::Zero();  // the input to apply now, [u, r]
   Status status = Status::kSolved;
   Fallback fallback = Fallback::kNone;
-  int sqp_iterations = 0;   // QPs solved
+  int sqp_iterations = 0;   // QPs solved (SQP steps; second-order corrections apart)
+  int corrections = 0;      // second-order corrections (an extra QP each) after a rejected full step
   int accepted_steps = 0;   // SQP steps accepted by the line search
-  int qp_iterations = 0;    // interior-point iterations, summed over the QPs
+  int qp_iterations = 0;    // interior-point iterations, summed over all QPs (corrections included)
   int num_constraints = 0;  // obstacle constraint rows after reachability pruning
   double solve_time = 0.0;  // wall clock of the whole call [s]
   double cost = 0.0;        // J (45) of the returned trajectory (NaN if the reference is not finite)
@@ -120,6 +123,9 @@ class Solver {
   void shifted_previous(Eigen::VectorXd& out) const;
   void clip(Eigen::VectorXd& U) const;
   void apply_fallback(const Problem& pb, bool checkable, Result& r);
+  // After a rejected full step: re-solves the QP with the constraints' curvature along the step, and returns
+  // whether the corrected step reaches phi_target (then trial_ holds it).
+  bool second_order_correction(const QpSettings& settings, double phi_target, Result& r);
 
   Params p_;
   int N_, n_;
@@ -130,7 +136,7 @@ class Solver {
   QpObserver observer_ = nullptr;
   void* observer_user_ = nullptr;
 
-  Eigen::VectorXd U_, trial_, prev_, inputs_, lower_, upper_, b_, bound_max_;
+  Eigen::VectorXd U_, step_, soc_step_, trial_, prev_, inputs_, lower_, upper_, b_, soc_b_, bound_max_;
   Eigen::Matrix3Xd states_;
   bool has_prev_ = false;
   double plan_age_ = 0.0;  // how far prev_ has been shifted since it was computed [s]
