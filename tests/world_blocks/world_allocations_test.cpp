@@ -19,6 +19,7 @@ blocks:
   command: {type: sources.constant, params: {value: [0.7, 0.1]}}
   push: {type: world.disturbance}
   robot: {type: plant.unicycle}
+  base: {type: plant.base_limiter}
   obstacles:
     type: world.obstacles
     params:
@@ -56,7 +57,8 @@ wires:
   - stick.stick -> operator.stick
   - robot.pose -> operator.pose
   - obstacles.obstacles -> operator.obstacles
-  - command.y -> robot.u, peaks.u, peaks.executed, mission.u
+  - command.y -> base.command, peaks.u, mission.u
+  - base.u -> robot.u, peaks.executed
   - robot.pose -> mission.pose
   - obstacles.obstacles -> mission.obstacles
   - unfinished.y -> mission.finished

@@ -30,7 +30,7 @@ wires:
   - robot.pose -> mission.pose
   - obstacles.obstacles -> mission.obstacles
   - controller.finished -> mission.finished
-  - controller.u -> mission.u, limits.executed   # what the plant executes (no plant-side limiter yet)
+  - base_limiter.u -> mission.u, limits.executed   # what the plant executes: the base's limiter's output
 metrics:
   yaw_limit_exceeded_s: {signal: "limits.exceeded[1]", reduce: time_nonzero}
   executed_limits_exceeded_s: {signal: "limits.executed_exceeded[0]", reduce: time_nonzero}
