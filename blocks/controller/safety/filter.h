@@ -1,0 +1,64 @@
+// The safety filter after the blend (docs/safety.md): the command closest to the blended one that keeps every
+// obstacle's safe circle and every tree row clear of the robot under the actuator limits, or, when no command
+// can, the backup: brake at the largest rates. Pure function, no allocation.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+
+#include "blocks/controller/safety/cbf.h"
+#include "blocks/controller/safety/filter_barriers.h"
+#include "blocks/controller/safety/filter_qp.h"
+
+namespace trellis::laws {
+
+inline constexpr std::size_t kMaxRows = 32;
+// One half-plane per obstacle, six per row (four footprint corners against the segment, its two ends against
+// the footprint: the distance of two convex polygons is attained at a vertex of one of them).
+inline constexpr std::size_t kMaxFilterConstraints = kMaxObstacles + 6 * kMaxRows;
+
+struct FilterOutput {
+  VelocityCommand command;     // the filtered command
+  std::size_t active = 0;      // half-planes tight at the command
+  bool backup = false;         // the constrained problem had no solution: the command is a backup
+  double slack = 0.0;          // on backup, how far the moving obstacles' half-planes were relaxed (scaled rows;
+                               // +inf when even the static ones left no command and the robot brakes); else 0
+  double min_barrier = kInf;   // min over the barriers of H = h - M(w_prev) [m]; >= 0 is the invariant
+};
+
+// The half-planes of one tick: the static obstacles' and the rows' first, the moving obstacles' from
+// `moving_from` on.
+struct FilterConstraints {
+  HalfPlaneSet<kMaxFilterConstraints> planes;
+  std::size_t moving_from = 0;
+  double min_barrier = kInf;  // min over the barriers of H = h - M(w_prev) [m]
+};
+
+// The command the actuators can reach in one period from `previous` (rate limits) within the magnitude limits:
+// the box of the problem, with the weights and the target `desired`.
+BoxQp reachable_box(const VelocityCommand& desired, const VelocityCommand& previous, const FilterParams& p,
+                    double period);
+
+// The backup: both u and r brought toward 0 at the largest rates (and within the magnitude limits).
+VelocityCommand brake(const VelocityCommand& previous, const FilterParams& p, double period);
+
+// The half-planes of every obstacle and row at this pose and previous command. An obstacle with a non-zero
+// velocity is a moving one, with the radius grown by moving_obstacle_buffer.
+void filter_constraints(const Pose2& pose, const VelocityCommand& previous, const ObstacleSet& obstacles,
+                        std::span<const RowSegment> rows, const FilterParams& p, double period,
+                        FilterConstraints& out);
+
+// The filter: minimise weight_u (u - u_d)^2 + weight_r (r - r_d)^2 over the reachable box and every barrier's
+// half-plane. When that set is empty, the backup (docs/safety.md, "The backup"):
+//   1. if the static obstacles' and rows' half-planes leave commands, the one closest to the blended command
+//      among those that relax the moving obstacles' half-planes by the least common amount sigma (bisection on
+//      sigma, 40 steps: a bounded number of solves);
+//   2. otherwise the brake.
+// `previous` is the command of the last period (the filter's own output), `period` the control period T > 0.
+// At most kMaxRows rows are used.
+FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, const VelocityCommand& previous,
+                           const ObstacleSet& obstacles, std::span<const RowSegment> rows, const FilterParams& p,
+                           double period);
+
+}  // namespace trellis::laws

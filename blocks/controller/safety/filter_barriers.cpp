@@ -1,0 +1,125 @@
+#include "blocks/controller/safety/filter_barriers.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trellis::laws {
+
+const ParamTable<FilterParams>& FilterParams::param_table() {
+  static const ParamTable<FilterParams> table{
+      real_field(&FilterParams::max_u, "max_u", "m/s", Interval::above(0), "surge speed limit |u| (Husky: 1)"),
+      real_field(&FilterParams::max_r, "max_r", "rad/s", Interval::above(0), "yaw rate limit |r| (Husky: 2)"),
+      real_field(&FilterParams::max_du, "max_du", "m/s^2", Interval::above(0),
+                 "surge acceleration limit |du/dt| (Husky: 3)"),
+      real_field(&FilterParams::max_dr, "max_dr", "rad/s^2", Interval::above(0),
+                 "yaw acceleration limit |dr/dt| (Husky: 6)"),
+      real_field(&FilterParams::lookahead, "lookahead", "m", Interval::above(0),
+                 "distance ahead of the centre of the point the obstacle barriers watch"),
+      real_field(&FilterParams::gamma, "gamma", "1/s", Interval::above(0),
+                 "barrier decay rate: the margin may shrink at most like exp(-gamma t)"),
+      real_field(&FilterParams::weight_u, "weight_u", "s^2/m^2", Interval::above(0),
+                 "weight of the surge change in the objective"),
+      real_field(&FilterParams::weight_r, "weight_r", "s^2/rad^2", Interval::above(0),
+                 "weight of the yaw-rate change in the objective"),
+      real_field(&FilterParams::length, "length", "m", Interval::above(0), "footprint length along the heading"),
+      real_field(&FilterParams::width, "width", "m", Interval::above(0), "footprint width"),
+      real_field(&FilterParams::row_margin, "row_margin", "m", Interval::at_least(0),
+                 "gap kept between the footprint and a tree row"),
+  };
+  return table;
+}
+
+namespace {
+
+// The point of the segment nearest to (px, py).
+void nearest_on_segment(const RowSegment& s, double px, double py, double& qx, double& qy) {
+  const double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0.0 ? std::clamp(((px - s.x0) * dx + (py - s.y0) * dy) / len2, 0.0, 1.0) : 0.0;
+  qx = s.x0 + t * dx;
+  qy = s.y0 + t * dy;
+}
+
+}  // namespace
+
+Barrier obstacle_barrier(const Pose2& pose, const Obstacle& o, double lookahead, double buffer) {
+  const double ce = std::cos(pose.psi), se = std::sin(pose.psi);
+  const double px = pose.x + lookahead * ce, py = pose.y + lookahead * se;
+  const double dx = px - o.x, dy = py - o.y;
+  const double d = std::hypot(dx, dy);
+  Barrier b;
+  b.h = d - (o.r_safe + lookahead + buffer);
+  b.lever = lookahead;
+  b.bend = lookahead;
+  if (d > 0.0) {  // at d = 0 the gradient is undefined: a = b = c = 0 leaves only braking feasible
+    const double nx = dx / d, ny = dy / d;
+    b.a = nx * ce + ny * se;
+    b.b = lookahead * (-nx * se + ny * ce);
+    b.c = -(nx * o.vx + ny * o.vy);
+  }
+  return b;
+}
+
+Barrier corner_barrier(const Pose2& pose, double sx, double sy, const RowSegment& row, double margin, double lever) {
+  const double ce = std::cos(pose.psi), se = std::sin(pose.psi);
+  const double ox = ce * sx - se * sy, oy = se * sx + ce * sy;  // R s
+  const double kx = pose.x + ox, ky = pose.y + oy;
+  double qx = 0.0, qy = 0.0;
+  nearest_on_segment(row, kx, ky, qx, qy);
+  const double dx = kx - qx, dy = ky - qy;
+  const double d = std::hypot(dx, dy);
+  Barrier b;
+  b.h = d - margin;
+  b.lever = lever;
+  b.bend = lever;
+  if (d > 0.0) {
+    const double nx = dx / d, ny = dy / d;
+    b.a = nx * ce + ny * se;
+    b.b = nx * (-oy) + ny * ox;  // n . J R s, J (x, y) = (-y, x)
+  }
+  return b;
+}
+
+Barrier endpoint_barrier(const Pose2& pose, double ex, double ey, double length, double width, double margin,
+                         double lever) {
+  const double ce = std::cos(pose.psi), se = std::sin(pose.psi);
+  const double wx = ex - pose.x, wy = ey - pose.y;
+  const double qx = ce * wx + se * wy, qy = -se * wx + ce * wy;  // R^T (s - centre)
+  const double hx = 0.5 * length, hy = 0.5 * width;
+  const double gx = qx - std::clamp(qx, -hx, hx), gy = qy - std::clamp(qy, -hy, hy);
+  const double d = std::hypot(gx, gy);
+  Barrier b;
+  b.h = d - margin;
+  b.lever = lever;
+  b.bend = std::hypot(qx, qy);
+  if (d > 0.0) {  // inside the box (the row's end under the footprint) the barrier has no gradient
+    const double nx = gx / d, ny = gy / d;
+    b.a = -nx;
+    b.b = nx * qy - ny * qx;
+  }
+  return b;
+}
+
+double moving_obstacle_buffer(const Obstacle& o, const FilterParams& p) {
+  const double v = std::hypot(o.vx, o.vy);
+  return (p.max_u + v) * (p.max_u + v) / (2.0 * p.max_du);
+}
+
+double braking_margin(const VelocityCommand& w, double lever, const FilterParams& p) {
+  return w.u * w.u / (2.0 * p.max_du) + lever * w.r * w.r / (2.0 * p.max_dr);
+}
+
+HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period) {
+  const double T = period;
+  // While a point moves at most (max_u + max_r lever) T in one tick, the second-order bounds below use the bend
+  // lever at the tick's start grown by that motion.
+  const double bend = b.bend + (p.max_u + p.max_r * b.lever) * T;
+  const double delta = (p.max_u * p.max_r + bend * p.max_r * p.max_r) * T * T / 2.0;
+  if (!b.braking) return {T * b.a, T * b.b, -p.gamma * T * b.h - T * b.c + delta};
+  const double E = (p.max_du + b.lever * p.max_dr) * T * T / 2.0;
+  const double H = b.h - braking_margin(w, b.lever, p);
+  return {T * b.a - w.u / p.max_du, T * b.b - b.lever * w.r / p.max_dr,
+          -p.gamma * T * H - T * b.c - w.u * w.u / p.max_du - b.lever * w.r * w.r / p.max_dr + delta + E};
+}
+
+}  // namespace trellis::laws

@@ -1,0 +1,87 @@
+// The safety filter's barriers (docs/safety.md): for each obstacle and each tree row a distance h >= 0 that must
+// stay non-negative, its time derivative along the unicycle, affine in the command (u, r), and the step that turns
+// it into one linear constraint on the next command under the actuator limits. Pure functions, no allocation.
+#pragma once
+
+#include "blocks/controller/safety/cbf.h"
+#include "blocks/controller/safety/filter_qp.h"
+#include "blocks/library/types.h"
+#include "runtime/param_table.h"
+
+namespace trellis::laws {
+
+// A tree row (or any wall) as a segment from (x0, y0) to (x1, y1), world frame [m].
+struct RowSegment {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+};
+
+struct FilterParams {
+  double max_u = 1.0;        // |u| <= max_u [m/s] (Husky A200)
+  double max_r = 2.0;        // |r| <= max_r [rad/s] (Husky A200)
+  double max_du = 3.0;       // |du/dt| <= max_du [m/s^2] (Husky A200)
+  double max_dr = 6.0;       // |dr/dt| <= max_dr [rad/s^2] (Husky A200)
+  double lookahead = 0.1;    // l: the obstacle barriers watch the point l ahead of the centre [m]
+  double gamma = 2.0;        // class-K rate: H may shrink at most like e^{-gamma t} [1/s]
+  double weight_u = 1.0;     // weight of (u - u_d)^2 in the objective [s^2/m^2]
+  double weight_r = 0.25;    // weight of (r - r_d)^2 [s^2/rad^2]
+  double length = 1.0;       // footprint length along the heading [m] (Husky: 1 m)
+  double width = 1.0;        // footprint width [m] (the paper's 1 m)
+  double row_margin = 0.0;   // extra gap kept between the footprint and a tree row [m]
+
+  static const ParamTable<FilterParams>& param_table();  // every field's declaration (runtime/param_table.h)
+};
+
+// h and its derivative along the unicycle x' = u cos psi, y' = u sin psi, psi' = r:
+//   h_dot = a u + b r + c,
+// `lever`: every point whose motion moves h lies within `lever` of the centre, so h changes at most by
+// (|u| + lever |r|) per second (h is 1-Lipschitz in those points); `bend`: the lever that bounds h's second-order
+// change over a tick (docs/safety.md, "Discretisation").
+struct Barrier {
+  double h = kInf;  // [m]
+  double a = 0.0;   // [-]
+  double b = 0.0;   // [m/rad]
+  double c = 0.0;   // [m/s]
+  double lever = 0.0;
+  double bend = 0.0;
+  bool braking = true;  // H = h - M(w); false: H = h (a moving obstacle: its buffer is fixed, see below)
+};
+
+// The look-ahead point p = (x + l cos psi, y + l sin psi) against a (moving) obstacle's safe circle, inflated by l
+// so that h >= 0 keeps the centre out of it (|centre - o| >= |p - o| - l):
+//   h = |p - o| - (r_safe + l),  n = (p - o) / |p - o|,  p_dot = u e + l r e_perp  (e = (cos, sin), e_perp = (-sin,
+//   cos)), o_dot = v:  h_dot = n . (p_dot - v) = (n . e) u + l (n . e_perp) r - n . v.
+// `buffer` [m] is added to the radius (moving_obstacle_buffer for a moving one, 0 for a static one).
+Barrier obstacle_barrier(const Pose2& pose, const Obstacle& o, double lookahead, double buffer);
+
+// The extra radius of an obstacle moving at speed v. Against it the robot must not only stop but recede at v, and
+// a margin that grows with the robot's own speed (the braking margin) would forbid receding fast, so a moving
+// obstacle's barrier has none (Barrier::braking = false) and this fixed buffer instead: head-on at max_u, from
+// max_u to -v at max_du the closing speed max_u + v falls linearly to 0, closing (max_u + v)^2 / (2 max_du).
+double moving_obstacle_buffer(const Obstacle& o, const FilterParams& p);
+
+// One corner of the footprint (body offset (sx, sy)) against a row: h = dist(corner, segment) - margin. The
+// corner k = centre + R(psi) s moves with k_dot = u e + r J R s (J: +90 deg), and with n the unit vector from the
+// segment's nearest point to the corner, h_dot = (n . e) u + (n . J R s) r.
+Barrier corner_barrier(const Pose2& pose, double sx, double sy, const RowSegment& row, double margin, double lever);
+
+// A row's end point s against the footprint box |q_x| <= length/2, |q_y| <= width/2 in the body frame:
+// q = R^T (s - centre), h = dist(q, box) - margin. q_dot = -u e_x - r J q, so with g the unit vector from the
+// box's nearest point to q, h_dot = -g_x u + (g_x q_y - g_y q_x) r.
+Barrier endpoint_barrier(const Pose2& pose, double ex, double ey, double length, double width, double margin,
+                         double lever);
+
+// The braking margin M(w) = u^2 / (2 max_du) + lever r^2 / (2 max_dr): braking both u and r at the largest
+// rates moves any point within `lever` of the centre by at most M, and M shrinks under braking at least as fast
+// as h can (docs/safety.md, "The backup").
+double braking_margin(const VelocityCommand& w, double lever, const FilterParams& p);
+
+// The linear constraint on the next command w' (held for one period T) that keeps H = h - M(w) from shrinking
+// faster than (1 - gamma T) per tick, from the current command w = (u0, r0):
+//   h' >= h + T (a u' + b r' + c) - delta,            delta = (max_u max_r + bend max_r^2) T^2 / 2
+//   M(w') <= M(w) + grad M(w) . (w' - w) + E,         E = (max_du + lever max_dr) T^2 / 2
+//   h' - M(w') >= (1 - gamma T) (h - M(w))
+// <=  (T a - u0 / max_du) u' + (T b - lever r0 / max_dr) r'
+//       >= -gamma T (h - M(w)) - T c - u0^2 / max_du - lever r0^2 / max_dr + delta + E.
+HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period);
+
+}  // namespace trellis::laws

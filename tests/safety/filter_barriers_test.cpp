@@ -1,0 +1,138 @@
+// The safety filter's barriers: each h_dot = a u + b r + c against a central finite difference of h along the
+// unicycle (and the obstacle's motion), and the one-tick constraint against an exact simulation of the tick.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "blocks/controller/safety/filter.h"
+#include "tests/safety/filter_test_util.h"
+
+namespace trellis::laws {
+namespace {
+
+using testing::Rng;
+
+const FilterParams kParams{};
+
+// A barrier of one kind at a pose and time (the obstacle moves with its velocity, rows stand still).
+using BarrierAt = std::function<Barrier(const Pose2&, double t)>;
+
+struct Case {
+  const char* name;
+  BarrierAt at;
+};
+
+// Random barriers of the three kinds near the robot at the origin region, all with h well away from the
+// non-smooth set (h > 0.05 m: the distances are smooth there).
+Case random_case(Rng& rng, int kind) {
+  const double hx = 0.5 * kParams.length, hy = 0.5 * kParams.width, lever = std::hypot(hx, hy);
+  if (kind == 0) {
+    const Obstacle o{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5),
+                     rng.uniform(0.2, 0.8)};
+    return {"obstacle", [o](const Pose2& p, double t) {
+              Obstacle moved = o;
+              moved.x += o.vx * t;
+              moved.y += o.vy * t;
+              return obstacle_barrier(p, moved, kParams.lookahead, 0.2);
+            }};
+  }
+  const RowSegment s{rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4)};
+  if (kind == 1) {
+    const double sx = rng.uniform(0, 1) < 0.5 ? -hx : hx, sy = rng.uniform(0, 1) < 0.5 ? -hy : hy;
+    return {"corner", [=](const Pose2& p, double) { return corner_barrier(p, sx, sy, s, 0.05, lever); }};
+  }
+  const bool first = rng.uniform(0, 1) < 0.5;
+  return {"endpoint", [=](const Pose2& p, double) {
+            return endpoint_barrier(p, first ? s.x0 : s.x1, first ? s.y0 : s.y1, kParams.length, kParams.width, 0.05,
+                                    lever);
+          }};
+}
+
+TEST(FilterBarriers, RateIsTheFiniteDifferenceAlongTheUnicycle) {
+  Rng rng(14);
+  int checked = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Case c = random_case(rng, n % 3);
+    const Pose2 p{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-M_PI, M_PI)};
+    const VelocityCommand w{rng.uniform(-1, 1), rng.uniform(-2, 2)};
+    const Barrier b = c.at(p, 0.0);
+    if (!(b.h > 0.05) || !(b.h < 10.0)) continue;
+    const double dt = 1e-6;
+    const auto moved = [&](double k) {
+      return Pose2{p.x + k * dt * w.u * std::cos(p.psi), p.y + k * dt * w.u * std::sin(p.psi), p.psi + k * dt * w.r};
+    };
+    const double fd = (c.at(moved(1), dt).h - c.at(moved(-1), -dt).h) / (2 * dt);
+    ASSERT_NEAR(b.a * w.u + b.b * w.r + b.c, fd, 1e-6) << c.name << " case " << n;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1500);
+}
+
+// The derivation's claim, exactly: after one tick of the ideal unicycle under w' (held), with M the braking
+// margin, H' - (1 - gamma T) H >= a . w' - bound. A tick of 0.05 s (five times the controller's) makes the
+// second-order terms delta and E matter.
+TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMargin) {
+  Rng rng(15);
+  const double T = 0.05;
+  int checked = 0;
+  double tightest = 1.0;
+  for (int n = 0; n < 20000; ++n) {
+    const Case c = random_case(rng, n % 3);
+    const Pose2 p{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-M_PI, M_PI)};
+    const Barrier b = c.at(p, 0.0);
+    if (!(b.h > 0.0) || !(b.h < 3.0)) continue;
+    const VelocityCommand w0{rng.uniform(-1, 1), rng.uniform(-2, 2)};
+    const BoxQp box = reachable_box({}, w0, kParams, T);
+    const VelocityCommand w1{rng.uniform(box.u_lo, box.u_hi), rng.uniform(box.r_lo, box.r_hi)};
+    const HalfPlane h = barrier_constraint(b, w0, kParams, T);
+    const double H0 = b.h - braking_margin(w0, b.lever, kParams);
+    const Barrier after = c.at(testing::unicycle_arc(p, w1, T), T);
+    if (!(after.h > 0.0)) continue;  // the barrier's formulas hold where the distance is positive
+    const double H1 = after.h - braking_margin(w1, b.lever, kParams);
+    const double promised = h.a_u * w1.u + h.a_r * w1.r - h.bound;
+    ASSERT_GE(H1 - (1 - kParams.gamma * T) * H0, promised - 1e-12) << c.name << " case " << n;
+    tightest = std::min(tightest, H1 - (1 - kParams.gamma * T) * H0 - promised);
+    ++checked;
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_LT(tightest, 5e-3);  // the bound is nearly attained (delta is 6.5e-3 here): a much larger margin would show
+}
+
+// The backup: braking both u and r at the largest rates never lets a static barrier's margin H shrink.
+TEST(FilterBarriers, BrakingNeverShrinksAStaticMargin) {
+  Rng rng(16);
+  const double T = 0.01;
+  int checked = 0;
+  for (int n = 0; n < 20000; ++n) {
+    Case c = random_case(rng, n % 3);
+    if (n % 3 == 0) {  // a static obstacle
+      const Obstacle o{rng.uniform(-3, 3), rng.uniform(-3, 3), 0.0, 0.0, rng.uniform(0.2, 0.8)};
+      c.at = [o](const Pose2& p, double) { return obstacle_barrier(p, o, kParams.lookahead, 0.0); };
+    }
+    const Pose2 p{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-M_PI, M_PI)};
+    const VelocityCommand w0{rng.uniform(-1, 1), rng.uniform(-2, 2)};
+    const Barrier b = c.at(p, 0.0);
+    if (!(b.h > 0.0)) continue;
+    const VelocityCommand w1 = brake(w0, kParams, T);
+    const double H0 = b.h - braking_margin(w0, b.lever, kParams);
+    const double H1 = c.at(testing::unicycle_arc(p, w1, T), T).h - braking_margin(w1, b.lever, kParams);
+    ASSERT_GE(H1, H0 - 1e-12) << c.name << " case " << n;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10000);
+}
+
+TEST(FilterBarriers, BrakeReachesRestAtTheLargestRates) {
+  const FilterParams p;
+  const VelocityCommand w = brake({0.5, -1.0}, p, 0.01);
+  EXPECT_DOUBLE_EQ(w.u, 0.47);
+  EXPECT_DOUBLE_EQ(w.r, -0.94);
+  const VelocityCommand rest = brake({0.02, 0.05}, p, 0.01);
+  EXPECT_EQ(rest.u, 0.0);
+  EXPECT_EQ(rest.r, 0.0);
+}
+
+}  // namespace
+}  // namespace trellis::laws
