@@ -100,6 +100,34 @@ TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMargin) {
   EXPECT_LT(tightest, 5e-3);  // the bound is nearly attained (delta is 6.5e-3 here): a much larger margin would show
 }
 
+// The same with a bounded velocity disturbance on the plant (x' = (u + d_u) cos psi, psi' = r + d_r), d constant
+// over the tick and anywhere within the bounds the filter is given.
+TEST(FilterBarriers, OneTickConstraintHoldsUnderABoundedDisturbance) {
+  Rng rng(17);
+  const double T = 0.05;
+  FilterParams p;
+  p.disturbance_u = 0.22;
+  p.disturbance_r = 0.22;
+  int checked = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Case c = random_case(rng, n % 3);
+    const Pose2 pose{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-M_PI, M_PI)};
+    const Barrier b = c.at(pose, 0.0);
+    if (!(b.h > 0.0) || !(b.h < 3.0)) continue;
+    const VelocityCommand w0{rng.uniform(-1, 1), rng.uniform(-2, 2)};
+    const BoxQp box = reachable_box({}, w0, p, T);
+    const VelocityCommand w1{rng.uniform(box.u_lo, box.u_hi), rng.uniform(box.r_lo, box.r_hi)};
+    const VelocityCommand moved{w1.u + rng.uniform(-0.22, 0.22), w1.r + rng.uniform(-0.22, 0.22)};
+    const HalfPlane h = barrier_constraint(b, w0, p, T);
+    const Barrier after = c.at(testing::unicycle_arc(pose, moved, T), T);
+    if (!(after.h > 0.0)) continue;
+    const double H0 = b.h - braking_margin(w0, b.lever, p), H1 = after.h - braking_margin(w1, b.lever, p);
+    ASSERT_GE(H1 - (1 - p.gamma * T) * H0, h.a_u * w1.u + h.a_r * w1.r - h.bound - 1e-12) << c.name << " case " << n;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10000);
+}
+
 // The backup: braking both u and r at the largest rates never lets a static barrier's margin H shrink.
 TEST(FilterBarriers, BrakingNeverShrinksAStaticMargin) {
   Rng rng(16);

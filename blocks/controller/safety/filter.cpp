@@ -51,7 +51,7 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
   };
   const auto moving = [](const Obstacle& o) { return o.vx != 0.0 || o.vy != 0.0; };
   for (std::size_t i = 0; i < obstacles.count; ++i)
-    if (!moving(obstacles.items[i])) add(obstacle_barrier(pose, obstacles.items[i], p.lookahead, 0.0));
+    if (!moving(obstacles.items[i])) add(obstacle_barrier(pose, obstacles.items[i], p.lookahead, p.obstacle_margin));
   const double hx = 0.5 * p.length, hy = 0.5 * p.width;
   const double lever = std::hypot(hx, hy);  // the footprint's points are within its half-diagonal of the centre
   const std::size_t n_rows = std::min(rows.size(), kMaxRows);
@@ -66,7 +66,7 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
   for (std::size_t i = 0; i < obstacles.count; ++i) {
     const Obstacle& o = obstacles.items[i];
     if (!moving(o)) continue;
-    Barrier b = obstacle_barrier(pose, o, p.lookahead, moving_obstacle_buffer(o, p));
+    Barrier b = obstacle_barrier(pose, o, p.lookahead, p.obstacle_margin + moving_obstacle_buffer(o, p));
     b.braking = false;
     add(b);
   }
@@ -74,20 +74,22 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
 
 namespace {
 
-// The moving obstacles' half-planes relaxed by sigma (in units of each row's norm), into `relaxed`.
-void relax_moving(const FilterConstraints& c, double sigma, HalfPlaneSet<kMaxFilterConstraints>& relaxed) {
+// The half-planes from `from` on relaxed by sigma (in units of each row's norm), into `relaxed`.
+void relax_from(const FilterConstraints& c, std::size_t from, double sigma,
+                HalfPlaneSet<kMaxFilterConstraints>& relaxed) {
   relaxed = c.planes;
-  for (std::size_t i = c.moving_from; i < relaxed.count; ++i) {
+  for (std::size_t i = from; i < relaxed.count; ++i) {
     HalfPlane& h = relaxed.items[i];
     h.bound -= sigma * std::hypot(h.a_u, h.a_r);
   }
 }
 
-// The least relaxation that leaves commands: with sigma_max, the largest shortfall of any moving half-plane at a
-// corner of the box, every box point satisfies them, and the static half-planes are known to leave commands.
-QpSolution least_relaxed(const BoxQp& box, const FilterConstraints& c, double& sigma) {
+// The least relaxation of the half-planes from `from` on that leaves commands: with sigma_max, the largest
+// shortfall of any of them at a corner of the box, every box point satisfies them, and the ones before `from` are
+// known to leave commands.
+QpSolution least_relaxed(const BoxQp& box, const FilterConstraints& c, std::size_t from, double& sigma) {
   double hi = 0.0;
-  for (std::size_t i = c.moving_from; i < c.planes.count; ++i) {
+  for (std::size_t i = from; i < c.planes.count; ++i) {
     const HalfPlane& h = c.planes.items[i];
     const double worst = std::min(h.a_u * box.u_lo, h.a_u * box.u_hi) + std::min(h.a_r * box.r_lo, h.a_r * box.r_hi);
     const double norm = std::hypot(h.a_u, h.a_r);
@@ -97,11 +99,11 @@ QpSolution least_relaxed(const BoxQp& box, const FilterConstraints& c, double& s
   double lo = 0.0;
   for (int step = 0; step < 40; ++step) {
     const double mid = 0.5 * (lo + hi);
-    relax_moving(c, mid, relaxed);
+    relax_from(c, from, mid, relaxed);
     (solve_box_qp(box, relaxed).feasible ? hi : lo) = mid;
   }
   sigma = hi;
-  relax_moving(c, hi, relaxed);
+  relax_from(c, from, hi, relaxed);
   return solve_box_qp(box, relaxed);
 }
 
@@ -116,10 +118,16 @@ FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, co
   out.min_barrier = c.min_barrier;
   const BoxQp box = reachable_box(desired, previous, p, period);
   QpSolution s = solve_box_qp(box, c.planes);
+  std::size_t relaxed_from = c.planes.count;  // the half-planes the backup relaxed (none: the full problem)
   if (!s.feasible) {
     out.backup = true;
+    const bool disturbed = p.disturbance_u > 0.0 || p.disturbance_r > 0.0;
     if (solve_box_qp(box, c.planes.items.data(), c.moving_from).feasible) {
-      s = least_relaxed(box, c, out.slack);
+      s = least_relaxed(box, c, c.moving_from, out.slack);
+      relaxed_from = c.moving_from;
+    } else if (disturbed) {  // braking cannot hold a disturbed robot: push back as well as the limits allow
+      s = least_relaxed(box, c, 0, out.slack);
+      relaxed_from = 0;
     }
     if (!s.feasible) {
       out.slack = kInf;
@@ -130,8 +138,8 @@ FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, co
   out.command = {s.u, s.r};
   for (std::size_t i = 0; i < c.planes.count; ++i) {
     const HalfPlane& h = c.planes.items[i];
-    const double room = h.a_u * s.u + h.a_r * s.r - h.bound + out.slack * std::hypot(h.a_u, h.a_r) *
-                                                                  (i >= c.moving_from ? 1.0 : 0.0);
+    const double room =
+        h.a_u * s.u + h.a_r * s.r - h.bound + (i >= relaxed_from ? out.slack * std::hypot(h.a_u, h.a_r) : 0.0);
     // Tight: within the solver's tolerance, scaled back from its unit rows.
     if (room <= 1e-9 * (1.0 + std::hypot(h.a_u, h.a_r))) ++out.active;
   }

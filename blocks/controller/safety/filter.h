@@ -22,8 +22,8 @@ struct FilterOutput {
   VelocityCommand command;     // the filtered command
   std::size_t active = 0;      // half-planes tight at the command
   bool backup = false;         // the constrained problem had no solution: the command is a backup
-  double slack = 0.0;          // on backup, how far the moving obstacles' half-planes were relaxed (scaled rows;
-                               // +inf when even the static ones left no command and the robot brakes); else 0
+  double slack = 0.0;          // on backup, how far the half-planes were relaxed (scaled rows; +inf when the
+                               // robot brakes); else 0
   double min_barrier = kInf;   // min over the barriers of H = h - M(w_prev) [m]; >= 0 is the invariant
 };
 
@@ -54,7 +54,8 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
 //   1. if the static obstacles' and rows' half-planes leave commands, the one closest to the blended command
 //      among those that relax the moving obstacles' half-planes by the least common amount sigma (bisection on
 //      sigma, 40 steps: a bounded number of solves);
-//   2. otherwise the brake.
+//   2. otherwise, with a disturbance bound given (disturbance_u or _r > 0), which braking cannot hold, the same
+//      with every half-plane relaxed; without one, the brake.
 // `previous` is the command of the last period (the filter's own output), `period` the control period T > 0.
 // At most kMaxRows rows are used.
 FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, const VelocityCommand& previous,

@@ -25,6 +25,12 @@ const ParamTable<FilterParams>& FilterParams::param_table() {
       real_field(&FilterParams::width, "width", "m", Interval::above(0), "footprint width"),
       real_field(&FilterParams::row_margin, "row_margin", "m", Interval::at_least(0),
                  "gap kept between the footprint and a tree row"),
+      real_field(&FilterParams::obstacle_margin, "obstacle_margin", "m", Interval::at_least(0),
+                 "gap kept outside every safe circle (e.g. the localisation error's bound)"),
+      real_field(&FilterParams::disturbance_u, "disturbance_u", "m/s", Interval::at_least(0),
+                 "bound of an additive surge-speed disturbance on the plant (world.disturbance: sqrt(surge_share C_d))"),
+      real_field(&FilterParams::disturbance_r, "disturbance_r", "rad/s", Interval::at_least(0),
+                 "bound of an additive yaw-rate disturbance on the plant (sqrt((1 - surge_share) C_d))"),
   };
   return table;
 }
@@ -113,13 +119,15 @@ HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const F
   const double T = period;
   // While a point moves at most (max_u + max_r lever) T in one tick, the second-order bounds below use the bend
   // lever at the tick's start grown by that motion.
-  const double bend = b.bend + (p.max_u + p.max_r * b.lever) * T;
-  const double delta = (p.max_u * p.max_r + bend * p.max_r * p.max_r) * T * T / 2.0;
-  if (!b.braking) return {T * b.a, T * b.b, -p.gamma * T * b.h - T * b.c + delta};
+  const double u_top = p.max_u + p.disturbance_u, r_top = p.max_r + p.disturbance_r;  // the plant's speeds
+  const double bend = b.bend + (u_top + r_top * b.lever) * T;
+  const double delta = (u_top * r_top + bend * r_top * r_top) * T * T / 2.0;
+  const double pushed = T * (std::abs(b.a) * p.disturbance_u + std::abs(b.b) * p.disturbance_r);
+  if (!b.braking) return {T * b.a, T * b.b, -p.gamma * T * b.h - T * b.c + delta + pushed};
   const double E = (p.max_du + b.lever * p.max_dr) * T * T / 2.0;
   const double H = b.h - braking_margin(w, b.lever, p);
   return {T * b.a - w.u / p.max_du, T * b.b - b.lever * w.r / p.max_dr,
-          -p.gamma * T * H - T * b.c - w.u * w.u / p.max_du - b.lever * w.r * w.r / p.max_dr + delta + E};
+          -p.gamma * T * H - T * b.c - w.u * w.u / p.max_du - b.lever * w.r * w.r / p.max_dr + delta + E + pushed};
 }
 
 }  // namespace trellis::laws

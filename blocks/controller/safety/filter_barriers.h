@@ -27,6 +27,9 @@ struct FilterParams {
   double length = 1.0;       // footprint length along the heading [m] (Husky: 1 m)
   double width = 1.0;        // footprint width [m] (the paper's 1 m)
   double row_margin = 0.0;   // extra gap kept between the footprint and a tree row [m]
+  double obstacle_margin = 0.0;  // extra gap kept outside every safe circle [m] (e.g. the localisation error)
+  double disturbance_u = 0.0;  // bound of an additive surge disturbance on the plant, |d_u| [m/s]
+  double disturbance_r = 0.0;  // bound of an additive yaw-rate disturbance on the plant, |d_r| [rad/s]
 
   static const ParamTable<FilterParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
@@ -82,6 +85,8 @@ double braking_margin(const VelocityCommand& w, double lever, const FilterParams
 //   h' - M(w') >= (1 - gamma T) (h - M(w))
 // <=  (T a - u0 / max_du) u' + (T b - lever r0 / max_dr) r'
 //       >= -gamma T (h - M(w)) - T c - u0^2 / max_du - lever r0^2 / max_dr + delta + E.
+// With a bounded disturbance on the plant's velocities (x' = (u + d_u) cos psi, psi' = r + d_r), h_dot is lower by
+// at most |a| D_u + |b| D_r: the bound grows by T (|a| D_u + |b| D_r), and delta uses the disturbed speeds.
 HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period);
 
 }  // namespace trellis::laws
