@@ -12,3 +12,10 @@ add_dependencies(experiment_robustness_exp1_tests trellis)
 trellis_test(robust_experiment_tests SOURCES robust_exp2_test.cpp LABELS experiments)
 target_compile_definitions(robust_experiment_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(robust_experiment_tests trellis)
+
+# The safety goal of issue 14 (graphs/campaigns/safety_*.yaml) on 300 scenarios per family, three shards each, with
+# the safety filter. Disabled: the filter does not meet it yet (docs/campaigns.md, "Safety campaigns"); run with
+# `build/tests/experiments/safety_campaign_tests --gtest_also_run_disabled_tests`.
+trellis_test(safety_campaign_tests SOURCES safety_campaigns_test.cpp LIBS yaml-cpp LABELS experiments)
+target_compile_definitions(safety_campaign_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
+add_dependencies(safety_campaign_tests trellis)

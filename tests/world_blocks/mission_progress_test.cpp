@@ -178,6 +178,16 @@ TEST(WorldLimits, FlagsTheExecutedCommandBesideTheCommanded) {
   b.step(0.01);
   EXPECT_EQ(b.output("executed_exceeded")[0], 1.0);
   EXPECT_EQ(b.output("executed_exceeded")[1], 0.0);
+  // A tolerance forgives the rounding of a command held at its limit, not more.
+  BlockHarness tolerant("monitor.limits", "{tolerance: 1.0e-9}");
+  tolerant.initialize();
+  tolerant.set_input("u", {1.0 + 4e-11, 2.0 + 1e-10});
+  tolerant.set_input("executed", {1.0 + 2e-9, 0.0});
+  tolerant.step(0.0);
+  EXPECT_EQ(tolerant.output("exceeded")[0], 0.0);
+  EXPECT_EQ(tolerant.output("exceeded")[1], 0.0);
+  EXPECT_EQ(tolerant.output("executed_exceeded")[0], 1.0);
+  EXPECT_DOUBLE_EQ(tolerant.output("utilisation")[0], 1.0 + 4e-11);  // against the limit itself
 }
 
 }  // namespace

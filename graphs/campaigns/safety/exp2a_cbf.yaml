@@ -8,6 +8,9 @@
 base: ../../exp2a.yaml
 name: safety_exp2a_cbf
 blocks:
+  limits:                          # a command held at a limit may round above it: 1e-9 is not a violation
+    type: monitor.limits
+    params: {tolerance: 1.0e-9}
   mission:
     type: monitor.mission_progress
     params: {reference: ../../orchards/lido_serpentine.csv, scene: ../../orchards/lido_exp2a.yaml}

@@ -23,6 +23,9 @@ blocks:
       static_names: "Obs1, Obs2, Obs3"
       moving: [{x: 5, y: 0, vx: 0.35, vy: 0, r_safe: 0.6, t_start: 0}]
       moving_names: Moving
+  limits:                          # a command held at a limit may round above it: 1e-9 is not a violation
+    type: monitor.limits
+    params: {tolerance: 1.0e-9}
   mission:
     type: monitor.mission_progress
     params: {reference: ../../orchards/lido_field_serpentine.csv, scene: ../../orchards/lido_field.yaml}
