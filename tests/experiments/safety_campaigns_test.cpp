@@ -6,9 +6,9 @@
 // controller is the safety filter after the blend (the variants safety/*_filter.yaml). Each family is split into
 // shards (--shard i/N of the same draws), one test each, so that each stays under a minute on two cores.
 //
-// DISABLED: the filter as merged does not meet the goal (on the first 20 scenarios of each family every run stalls
-// and none finishes; in the field family 8 of 20 enter a safe circle and 16 put the footprint over a tree line;
-// docs/campaigns.md, "Safety campaigns"). The predicates stay as issue 14 states them; the tests are enabled when a
+// DISABLED: the filter as merged does not meet the goal (shard 0 of each family: (a) 27 of 100 runs enter a safe
+// circle, 81 put the footprint over a tree line, every run stalls, 99 of 99 feasible missions unfinished; (b) safe,
+// but 98 stall and 100 of 100 are unfinished; docs/campaigns.md, "Safety campaigns"). The predicates stay as issue 14 states them; the tests are enabled when a
 // controller meets them. Run them with --gtest_also_run_disabled_tests.
 
 #include <gtest/gtest.h>
