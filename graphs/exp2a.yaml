@@ -119,6 +119,7 @@ metrics:
   lambda_active_s: {signal: "controller.lambda_active[0]", reduce: time_nonzero}
   cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
+  cbf_cancelling_s: {signal: "controller.cbf_cancelling[0]", reduce: time_nonzero}   # D24: CBF turn cancelled by the tracker
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
   finished_s: {signal: "controller.finished[0]", reduce: time_nonzero}
   # The closest approach to each obstacle: clearance to its safe circle [m] and side (+1: passed on its right).

@@ -98,6 +98,7 @@ metrics:
   lambda_active_s: {signal: "controller.lambda_active[0]", reduce: time_nonzero}
   cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
+  cbf_cancelling_s: {signal: "controller.cbf_cancelling[0]", reduce: time_nonzero}   # D24: CBF turn cancelled by the tracker
   e_xy_measured_rms: {signal: "controller.e_xy[0]", reduce: rms}
   pose_stale_s: {signal: "pose.stale[0]", reduce: time_nonzero}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}

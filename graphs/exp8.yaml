@@ -119,6 +119,7 @@ metrics:
   lambda_max: {signal: "controller.lambda[0]", reduce: max}
   cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
+  cbf_cancelling_s: {signal: "controller.cbf_cancelling[0]", reduce: time_nonzero}   # D24: CBF turn cancelled by the tracker
   # the stop (t = 100 s to 115 s): the command after 3 s to settle, the automatic command the operator overrides
   max_speed_stop: {signal: "controller.u[0]", reduce: max_abs, from: 103, until: 114.7}
   max_u_a_stop: {signal: "controller.u_a[0]", reduce: max, from: 100, until: 115}

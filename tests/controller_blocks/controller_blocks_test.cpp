@@ -351,43 +351,51 @@ std::vector<double> obstacles_of(const laws::ObstacleSet& set, int slots) {
   return v;
 }
 
+// Both with the repairs (the default) and with the law of D7-D9 (stall_repair and yaw_precedence off).
 TEST(SafetyCbf, PassesTheLawThroughWithEmptySlots) {
-  BlockHarness b("safety.cbf", "{k_cbf: 2, turn_side: right, rate_fraction: 0.3}", {.input_widths = {{"obstacles", 30}}});
-  b.initialize();
-  laws::CbfParams law;
-  law.k_cbf = 2;
-  law.rate_fraction = 0.3;
-  law.preferred_side = laws::TurnSide::right;
-  Rng rng(13);
-  int active = 0;
-  for (int i = 0; i < 300; ++i) {
-    laws::ObstacleSet set;
-    const int n = i % 4;
-    for (int j = 0; j < n; ++j) set.push({rng(-6, 6), rng(-6, 6), rng(-1, 1), rng(-1, 1), rng(0.3, 1.0)});
-    const laws::Pose2 p{rng(-6, 6), rng(-6, 6), rng(-3.1, 3.1)};
-    const laws::VelocityCommand u{rng(-0.5, 1.5), rng(-1, 1)};
-    b.set_input("pose", {p.x, p.y, p.psi});
-    b.set_input("u_c", {u.u, u.r});
-    b.set_input("obstacles", obstacles_of(set, 6));
-    b.step(0.0);
-    const laws::CbfOutput r = laws::cbf_avoidance(p, u, set, law);
-    EXPECT_EQ(b.output("u_o")[0], r.u_o.u);
-    EXPECT_EQ(b.output("u_o")[1], r.u_o.r);
-    EXPECT_EQ(b.output("B")[0], r.B);
-    EXPECT_EQ(b.output("I")[0], r.I);
-    EXPECT_EQ(b.output("J")[0], r.J);
-    EXPECT_EQ(b.output("active")[0], r.active ? 1.0 : 0.0);
-    active += r.active;
-    if (r.nearest >= 0) {
-      const auto& o = set.items[r.nearest];
-      EXPECT_NEAR(b.output("clearance")[0], std::hypot(p.x - o.x, p.y - o.y) - o.r_safe, 1e-9);
-      EXPECT_EQ(b.output("nearest")[0], 2.0 * r.nearest);  // the input slot
-    } else {
-      EXPECT_EQ(b.output("nearest")[0], -1.0);
-      EXPECT_TRUE(std::isinf(b.output("clearance")[0]));
+  for (const bool repaired : {true, false}) {
+    const std::string switches = repaired ? "" : ", stall_repair: false, yaw_precedence: false";
+    BlockHarness b("safety.cbf", "{k_cbf: 2, turn_side: right, rate_fraction: 0.3" + switches + "}",
+                   {.input_widths = {{"obstacles", 30}}});
+    b.initialize();
+    laws::CbfParams law;
+    law.k_cbf = 2;
+    law.rate_fraction = 0.3;
+    law.preferred_side = laws::TurnSide::right;
+    law.stall_repair = repaired;
+    law.yaw_precedence = repaired;
+    Rng rng(13);
+    int active = 0;
+    for (int i = 0; i < 300; ++i) {
+      laws::ObstacleSet set;
+      const int n = i % 4;
+      for (int j = 0; j < n; ++j) set.push({rng(-6, 6), rng(-6, 6), rng(-1, 1), rng(-1, 1), rng(0.3, 1.0)});
+      const laws::Pose2 p{rng(-6, 6), rng(-6, 6), rng(-3.1, 3.1)};
+      const laws::VelocityCommand u{rng(-0.5, 1.5), rng(-1, 1)};
+      b.set_input("pose", {p.x, p.y, p.psi});
+      b.set_input("u_c", {u.u, u.r});
+      b.set_input("obstacles", obstacles_of(set, 6));
+      b.step(0.0);
+      const laws::CbfOutput r = laws::cbf_avoidance(p, u, set, law);
+      EXPECT_EQ(b.output("u_o")[0], r.u_o.u);
+      EXPECT_EQ(b.output("u_o")[1], r.u_o.r);
+      EXPECT_EQ(b.output("B")[0], r.B);
+      EXPECT_EQ(b.output("I")[0], r.I);
+      EXPECT_EQ(b.output("J")[0], r.J);
+      EXPECT_EQ(b.output("active")[0], r.active ? 1.0 : 0.0);
+      EXPECT_EQ(b.output("cancelling")[0], r.cancelling ? 1.0 : 0.0);
+      active += r.active;
+      if (r.nearest >= 0) {
+        const auto& o = set.items[r.nearest];
+        EXPECT_NEAR(b.output("clearance")[0], std::hypot(p.x - o.x, p.y - o.y) - o.r_safe, 1e-9);
+        EXPECT_EQ(b.output("nearest")[0], 2.0 * r.nearest);  // the input slot
+      } else {
+        EXPECT_EQ(b.output("nearest")[0], -1.0);
+        EXPECT_TRUE(std::isinf(b.output("clearance")[0]));
+      }
     }
+    EXPECT_GT(active, 20);
   }
-  EXPECT_GT(active, 20);
 }
 
 TEST(SafetyCbf, DeadAheadTurnsToTheChosenSideAndCanBeDisabled) {

@@ -12,3 +12,7 @@ add_dependencies(experiment_robustness_exp1_tests trellis)
 trellis_test(robust_experiment_tests SOURCES robust_exp2_test.cpp LABELS experiments)
 target_compile_definitions(robust_experiment_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(robust_experiment_tests trellis)
+
+# The regression graphs of the CBF's repairs (docs/paper.md D23, D24): each failure of the paper's law, run with the
+# repaired law, with one repair off and with the law of D7-D9.
+trellis_test(cbf_regression_tests SOURCES cbf_regressions_test.cpp LIBS trellis_runtime trellis_blocks LABELS experiments)

@@ -226,6 +226,7 @@ double pass_obstacle(const CbfParams& p, double& min_q, double& y_abeam) {
 // The turning term resolves the dead-ahead case on the chosen side, without entering the safe circle. With the
 // printed surge part (beta = 0: B_dot = 0) the surge is exactly zero while active, and the robot stops for good
 // 4.7 m before the obstacle, its tracking yaw rate balancing the turning term: the deadlock of the printed law.
+// Yaw precedence (D24) removes that balance, so even beta = 0 gets past once the turn is not cancelled.
 TEST(CbfLaw, DeadAheadIsResolvedWithoutDeadlock) {
   double min_q = 0, y_abeam = 0;
   CbfParams left;
@@ -239,7 +240,13 @@ TEST(CbfLaw, DeadAheadIsResolvedWithoutDeadlock) {
   EXPECT_LT(y_abeam, -0.6);
   CbfParams printed;
   printed.rate_fraction = 0.0;
+  printed.stall_repair = false;
+  printed.yaw_precedence = false;
   EXPECT_LT(pass_obstacle(printed, min_q, y_abeam), 1.0);  // stuck
+  CbfParams printed_surge = printed;
+  printed_surge.yaw_precedence = true;
+  EXPECT_GT(pass_obstacle(printed_surge, min_q, y_abeam), 29.0);
+  EXPECT_GT(min_q, 0.0);
   CbfParams no_turn;
   no_turn.k_cbf = 0.0;
   EXPECT_LT(pass_obstacle(no_turn, min_q, y_abeam), 5.0 - 0.6);  // without the turning term: stuck in front
@@ -262,12 +269,154 @@ TEST(CbfLaw, InsideSafeCircleIsFiniteAndLetsTheRobotOut) {
       }
     }
   }
-  // 0.1 m inside, heading into the obstacle: stopped exactly (beta is forced to 0); heading out: untouched.
+  // 0.1 m inside, heading into the obstacle: the law of D9 stops it exactly (beta is forced to 0); D23 backs it out
+  // at min(recovery_speed, recovery_gain * depth) = min(0.2, 0.2) m/s. Heading out: untouched.
+  CbfParams d9 = p;
+  d9.stall_repair = false;
+  const CbfOutput stopped = cbf_avoidance(Pose2{0.5, 0.0, 0.0}, VelocityCommand{0.7, 0.0}, obs, d9);
+  ASSERT_TRUE(stopped.active);
+  EXPECT_NEAR(0.7 + stopped.u_o.u, 0.0, 1e-12);
   const CbfOutput in = cbf_avoidance(Pose2{0.5, 0.0, 0.0}, VelocityCommand{0.7, 0.0}, obs, p);
   ASSERT_TRUE(in.active);
-  EXPECT_NEAR(0.7 + in.u_o.u, 0.0, 1e-12);
+  EXPECT_NEAR(0.7 + in.u_o.u, -0.2, 1e-12);
   const CbfOutput out = cbf_avoidance(Pose2{0.5, 0.0, kPi}, VelocityCommand{0.7, 0.0}, obs, p);
   EXPECT_FALSE(out.active);
+}
+
+// D23, the turning side: obstacle 0.7 m away (0.1 m outside its safe circle) at a bearing alpha off the heading
+// (positive: on the left), the robot driving at 0.5 m/s. The preferred left turn is kept for an obstacle on the
+// right (it turns away already), within dead_ahead_angle on the left (the paper's pass on the default side), and
+// whenever the tracker turns left too (the sweep across the obstacle's front). Beyond that angle on the left with
+// the tracker turning right, towards the nearer tangent, the left turn would swing the heading through the
+// obstacle against the tracker, so the repaired law turns right, with the same magnitude.
+TEST(CbfLaw, TurnsAwayFromAnObstacleOffTheHeadingOutsideTheDeadAheadCone) {
+  CbfParams p;
+  p.K = 1.0;
+  p.C = 0.2;
+  CbfParams printed = p;
+  printed.stall_repair = false;
+  const double cone = p.dead_ahead_angle;
+  int turned = 0;
+  for (double r_c : {-0.2, 0.0, 0.2}) {
+    for (double alpha : {-1.2, -0.5, 0.0, 0.3, cone - 0.01, cone + 0.01, 1.0, 1.2}) {
+      ObstacleSet obs;
+      obs.push(Obstacle{0.7 * std::cos(alpha), 0.7 * std::sin(alpha), 0, 0, 0.6});
+      const VelocityCommand u_c{0.5, r_c};
+      const CbfOutput r = cbf_avoidance(Pose2{0, 0, 0}, u_c, obs, p);
+      const CbfOutput o = cbf_avoidance(Pose2{0, 0, 0}, u_c, obs, printed);
+      ASSERT_TRUE(r.active) << alpha;
+      const BarrierState b = barrier_state(Pose2{0, 0, 0}, obs, p);
+      EXPECT_NEAR(b.dLgB0_dpsi / b.LgB0, std::tan(alpha), 1e-12) << alpha;  // one obstacle: tan of its bearing
+      const double magnitude = p.k_cbf * p.r_max * std::tanh(r.H / p.r_max);
+      EXPECT_EQ(o.r_turn, magnitude) << alpha;  // the printed side: always left while approaching
+      const bool away = alpha > cone && r_c < 0.0;
+      EXPECT_EQ(r.turned_away, away) << alpha << " " << r_c;
+      EXPECT_EQ(r.r_turn, away ? -magnitude : magnitude) << alpha << " " << r_c;
+      turned += away;
+    }
+  }
+  EXPECT_EQ(turned, 3);
+}
+
+// D23 on and inside the circle: heading psi against the inward normal, the surge of u_c + u_o equals
+// v_out (h . n_out) with v_out = min(recovery_speed, recovery_gain * depth) for a static obstacle, is continuous
+// across the circle (q = 0) and bounded.
+TEST(CbfLaw, RecoveryOutOfTheSafeCircleIsContinuousAndBounded) {
+  ObstacleSet obs;
+  obs.push(Obstacle{1.0, 0.0, 0, 0, 0.6});
+  CbfParams p;
+  p.K = 1.0;
+  p.C = 0.2;
+  for (double psi : {0.0, 0.5, -1.0}) {  // 0: straight at the centre
+    double prev = 0.0;
+    bool first = true;
+    for (int k = -400; k <= 100; ++k) {  // x from 0.0 to 0.5: 0.4 m outside to 0.1 m inside, step 1 mm
+      const double x = 0.4 + 1e-3 * k;
+      const VelocityCommand u_c{0.7, 0.0};
+      const CbfOutput out = cbf_avoidance(Pose2{x, 0.0, psi}, u_c, obs, p);
+      const double u = u_c.u + out.u_o.u;
+      ASSERT_LE(std::abs(out.u_o.u), std::abs(out.I) / p.lgb_floor + p.recovery_speed + 1e-12);
+      if (x > 0.4 + 1e-12) {  // inside: active (I > 0 approaching) and the recovery alone
+        ASSERT_TRUE(out.active);
+        const double depth = x - 0.4;
+        ASSERT_NEAR(u, -std::min(p.recovery_speed, p.recovery_gain * depth) * std::cos(psi), 1e-12) << x;
+      }
+      if (!first && std::abs(x - 0.4) < 0.02) {
+        // Near the circle the surge changes by no more than the recovery's slope times the step (2 mm/s per mm).
+        ASSERT_LE(std::abs(u - prev), p.recovery_gain * 1e-3 + 1e-4) << "x " << x << " psi " << psi;
+      }
+      first = false;
+      prev = u;
+    }
+  }
+}
+
+// D24: while active, a tracker yaw opposing the turning term is cancelled in u_o, so u_c.r + u_o.r is the turning
+// term; a tracker yaw on the same side is left alone. 'cancelling' flags the opposite: without precedence, the
+// two yaw rates cancel (|sum| < cancel_ratio |r_turn|) while the surge creeps (< creep_speed).
+TEST(CbfLaw, TurnTakesPrecedenceOverAnOpposingTrackerYawAndCancellingIsDetected) {
+  const Scene s = dead_ahead();
+  CbfParams p;
+  CbfParams off = p;
+  off.yaw_precedence = false;
+  const CbfOutput probe = cbf_avoidance(s.pose, VelocityCommand{0.7, 0.0}, s.obstacles, p);
+  ASSERT_TRUE(probe.active);
+  ASSERT_GT(probe.r_turn, 0.0);
+  for (double r_c : {-1.0, -0.5, -0.1, 0.0, 0.2, 0.8}) {
+    const VelocityCommand u_c{0.7, r_c};
+    const CbfOutput on = cbf_avoidance(s.pose, u_c, s.obstacles, p);
+    const CbfOutput plain = cbf_avoidance(s.pose, u_c, s.obstacles, off);
+    EXPECT_EQ(on.r_turn, probe.r_turn);  // the turning term does not depend on u_c.r
+    EXPECT_EQ(plain.u_o.r, plain.r_turn);
+    if (r_c < 0.0) EXPECT_DOUBLE_EQ(r_c + on.u_o.r, on.r_turn) << r_c;
+    else EXPECT_EQ(on.u_o.r, on.r_turn) << r_c;
+    EXPECT_LE(std::abs(on.u_o.r), p.k_cbf * p.r_max + std::abs(r_c));
+    EXPECT_FALSE(on.cancelling) << r_c;
+  }
+  // The cancellation: the surge of u_c + u_o is beta J / L0 (here 0.04 m/s, below creep_speed) and the tracker's
+  // yaw is -0.95 r_turn.
+  const VelocityCommand cancel{0.7, -0.95 * probe.r_turn};
+  const CbfOutput plain = cbf_avoidance(s.pose, cancel, s.obstacles, off);
+  ASSERT_LT(std::abs(cancel.u + plain.u_o.u), p.creep_speed);
+  EXPECT_TRUE(plain.cancelling);
+  EXPECT_FALSE(cbf_avoidance(s.pose, VelocityCommand{0.7, -0.5 * probe.r_turn}, s.obstacles, off).cancelling);
+  EXPECT_FALSE(cbf_avoidance(s.pose, VelocityCommand{0.7, +0.95 * probe.r_turn}, s.obstacles, off).cancelling);
+  EXPECT_FALSE(cbf_avoidance(s.pose, cancel, s.obstacles, p).cancelling);  // resolved
+}
+
+// D24 at activation: the robot drives at an obstacle ahead-right with the tracker turning right (toward it), from
+// inactive through I = J into the band and beyond. The yaw of u_c + u_o is continuous through activation, is the
+// tracker's plus the turning term minus the share (I - J) / (band J) of the tracker's yaw inside the band, and
+// the turning term alone beyond it.
+TEST(CbfLaw, YawPrecedenceIsContinuousAtActivation) {
+  CbfParams p;
+  ObstacleSet obs;
+  obs.push(Obstacle{0.0, 0.0, 0, 0, 0.6});
+  const double r_c = -0.4;
+  double prev = r_c;
+  int in_band = 0, beyond = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double x = -6.0 + 1e-3 * k;  // towards the obstacle along y = 0.3
+    const CbfOutput out = cbf_avoidance(Pose2{x, 0.3, 0.0}, VelocityCommand{0.7, r_c}, obs, p);
+    const double r = r_c + out.u_o.r;
+    ASSERT_LT(std::abs(r - prev), 0.02) << "yaw jumps at x = " << x;
+    prev = r;
+    if (!out.active) {
+      ASSERT_EQ(r, r_c);
+      continue;
+    }
+    ASSERT_GT(out.r_turn, 0.0);  // left, away from the obstacle on the right
+    const double share = (out.I - out.J) / (p.precedence_band * out.J);
+    if (share < 1.0) {
+      ++in_band;
+      ASSERT_NEAR(r, out.r_turn + (1.0 - share) * r_c, 1e-12);
+    } else {
+      ++beyond;
+      ASSERT_NEAR(r, out.r_turn, 1e-12);
+    }
+  }
+  EXPECT_GT(in_band, 5);
+  EXPECT_GT(beyond, 100);
 }
 
 // L_gB_0 -> 0 with a moving obstacle (robot broadside to an obstacle closing in from the side): u_o stays

@@ -1,5 +1,6 @@
 // safety.cbf: relaxed time-varying control barrier function for n static and moving obstacles, Eqs. (26)-(32),
-// with errata 2 and 3 and deviations D6-D10 of docs/paper.md.
+// with errata 2 and 3, deviations D6-D10 and the repairs D23 (no stall on the safe circle) and D24 (no silent
+// cancellation against the tracker) of docs/paper.md.
 
 #include <algorithm>
 #include <array>
@@ -23,6 +24,8 @@ class CbfBlock final : public Block {
   CbfBlock(const Params& p, Declarations& d) : enabled_(p.boolean("enabled")) {
     read_fields(p, params_);
     params_.preferred_side = p.text("turn_side") == "right" ? laws::TurnSide::right : laws::TurnSide::left;
+    params_.stall_repair = p.boolean("stall_repair");
+    params_.yaw_precedence = p.boolean("yaw_precedence");
     throw_first(params_.validate());
     pose_ = d.input("pose", 3, "robot pose [x (m), y (m), psi (rad)]");
     u_c_ = d.input("u_c", 2, "tracking command [u (m/s), r (rad/s)] the barrier judges (u_lambda)");
@@ -39,6 +42,9 @@ class CbfBlock final : public Block {
                           "negative inside its safe circle; +inf without obstacles");
     d.may_be_infinite(clearance_);
     nearest_ = d.output("nearest", 1, "index of the obstacle with the smallest clearance (-1: none)");
+    cancelling_ = d.output("cancelling", 1,
+                           "1 while active and the tracker's yaw cancels the turning term with the robot creeping "
+                           "(|r of u_c + u_o| < cancel_ratio |r_turn|, |u of u_c + u_o| < creep_speed; D24), else 0");
   }
 
   void check() const override {
@@ -73,6 +79,7 @@ class CbfBlock final : public Block {
     out(I_)[0] = r.I;
     out(J_)[0] = r.J;
     out(active_)[0] = enabled_ && r.active ? 1.0 : 0.0;
+    out(cancelling_)[0] = enabled_ && r.cancelling ? 1.0 : 0.0;
     if (r.nearest >= 0) {
       const double rs = set.items[static_cast<std::size_t>(r.nearest)].r_safe;
       out(clearance_)[0] = std::sqrt(std::max(0.0, r.nearest_q + rs * rs)) - rs;
@@ -88,7 +95,7 @@ class CbfBlock final : public Block {
   bool enabled_;
   std::array<int, laws::kMaxObstacles> slot_{};  // obstacle set index -> input slot
   InputPort pose_, u_c_, obstacles_;
-  OutputPort u_o_, B_, I_, J_, active_, clearance_, nearest_;
+  OutputPort u_o_, B_, I_, J_, active_, clearance_, nearest_, cancelling_;
 };
 
 BlockType cbf_type() {
@@ -97,6 +104,13 @@ BlockType cbf_type() {
   params.push_back(param::choice("turn_side", "left", {"left", "right"},
                                  "side the avoidance turns to while approaching: left = counter-clockwise seen from "
                                  "above, whatever the frame convention (the paper's default; docs/paper.md D6)"));
+  params.push_back(param::boolean("stall_repair", true,
+                                  "no stall on the safe circle (D23): outside a cone of dead_ahead_angle ahead the turn "
+                                  "goes away from the obstacles, and on or inside a safe circle the robot is moved out; "
+                                  "false: the law of D7-D9"));
+  params.push_back(param::boolean("yaw_precedence", true,
+                                  "while active, a tracker yaw that opposes the turning term is cancelled in u_o, so "
+                                  "the turn is not lost in u_c + u_o (D24); false: u_o.r is the turning term alone"));
   params.push_back(param::boolean("enabled", true,
                                   "false: u_o = 0 (shared control without CBF, Exp 2); B, I, J and clearance are still "
                                   "computed for logging"));
@@ -107,7 +121,9 @@ BlockType cbf_type() {
           "L_gB_0 (beta = rate_fraction; 0 is the printed law, which deadlocks in front of an obstacle dead ahead: "
           "D7) and u_o.r = +-k_cbf r_max tanh(H / r_max), H = (I - J) / L_gB_0, with the sign of turn_side (D6). "
           "Near L_gB_0 = 0 and inside a safe circle the law stays finite (D8, D9). k_cbf and r_max are not in the "
-          "paper (D10). Obstacles: 5 numbers per slot; slots with r_safe <= 0 or a non-finite field are ignored. "
+          "paper (D10). Repairs, each switchable: stall_repair turns away from obstacles off the heading and moves "
+          "the robot out of a safe circle (D23); yaw_precedence keeps the turn from being cancelled by the tracker's "
+          "yaw, and the output 'cancelling' flags that cancellation (D24). Obstacles: 5 numbers per slot; slots with r_safe <= 0 or a non-finite field are ignored. "
           "The input width must be a multiple of 5 (checked when the run starts). Table III: K = 0.08, C = 0.01.",
           std::move(params), factory_of<CbfBlock>()};
 }
