@@ -1,6 +1,7 @@
 // Eqs. (26)-(32): barrier, gradient, obstacle-motion term (erratum 2), avoidance input (erratum 3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "blocks/library/angles.h"
@@ -385,38 +386,42 @@ TEST(CbfLaw, TurnTakesPrecedenceOverAnOpposingTrackerYawAndCancellingIsDetected)
 }
 
 // D24 at activation: the robot drives at an obstacle ahead-right with the tracker turning right (toward it), from
-// inactive through I = J into the band and beyond. The yaw of u_c + u_o is continuous through activation, is the
-// tracker's plus the turning term minus the share (I - J) / (band J) of the tracker's yaw inside the band, and
-// the turning term alone beyond it.
-TEST(CbfLaw, YawPrecedenceIsContinuousAtActivation) {
-  CbfParams p;
+// inactive through I = J into the band and beyond. The yaw of u_c + u_o is continuous through activation, and is
+// the tracker's plus the turning term minus the share min(1, (I - J) / (band J)) clamp(2 - |u_a| / v_p, 0, 1) of
+// the tracker's yaw (v_p = precedence_speed): the turning term alone once past the band at a creep, the printed
+// sum for a robot that moves at 2 v_p or more.
+TEST(CbfLaw, YawPrecedenceIsContinuousAtActivationAndOnlyForASlowRobot) {
   ObstacleSet obs;
   obs.push(Obstacle{0.0, 0.0, 0, 0, 0.6});
   const double r_c = -0.4;
-  double prev = r_c;
-  int in_band = 0, beyond = 0;
-  for (int k = 0; k <= 4000; ++k) {
-    const double x = -6.0 + 1e-3 * k;  // towards the obstacle along y = 0.3
-    const CbfOutput out = cbf_avoidance(Pose2{x, 0.3, 0.0}, VelocityCommand{0.7, r_c}, obs, p);
-    const double r = r_c + out.u_o.r;
-    ASSERT_LT(std::abs(r - prev), 0.02) << "yaw jumps at x = " << x;
-    prev = r;
-    if (!out.active) {
-      ASSERT_EQ(r, r_c);
-      continue;
-    }
-    ASSERT_GT(out.r_turn, 0.0);  // left, away from the obstacle on the right
-    const double share = (out.I - out.J) / (p.precedence_band * out.J);
-    if (share < 1.0) {
-      ++in_band;
+  for (double u_c : {0.7, 0.2}) {
+    CbfParams p;
+    p.rate_fraction = u_c > 0.5 ? 1.0 : 0.1;  // surge of u_a = beta J / L0: about u_c at activation, or a creep
+    double prev = r_c;
+    int full = 0, partial = 0, printed = 0;
+    for (int k = 0; k <= 4000; ++k) {
+      const double x = -6.0 + 1e-3 * k;  // towards the obstacle along y = 0.3
+      const CbfOutput out = cbf_avoidance(Pose2{x, 0.3, 0.0}, VelocityCommand{u_c, r_c}, obs, p);
+      const double r = r_c + out.u_o.r;
+      ASSERT_LT(std::abs(r - prev), 0.02) << "yaw jumps at x = " << x;
+      prev = r;
+      if (!out.active) {
+        ASSERT_EQ(r, r_c);
+        continue;
+      }
+      ASSERT_GT(out.r_turn, 0.0);  // left, away from the obstacle on the right
+      const double u_a = u_c + out.u_o.u;
+      const double share = std::min(1.0, (out.I - out.J) / (p.precedence_band * out.J)) *
+                           std::clamp(2.0 - std::abs(u_a) / p.precedence_speed, 0.0, 1.0);
       ASSERT_NEAR(r, out.r_turn + (1.0 - share) * r_c, 1e-12);
-    } else {
-      ++beyond;
-      ASSERT_NEAR(r, out.r_turn, 1e-12);
+      full += share == 1.0;
+      printed += share == 0.0;
+      partial += share > 0.0 && share < 1.0;
     }
+    EXPECT_GT(partial, 5) << u_c;
+    if (u_c > 0.5) EXPECT_GT(printed, 50) << "fast: the printed sum";
+    else EXPECT_GT(full, 100) << "creeping: the turning term alone";
   }
-  EXPECT_GT(in_band, 5);
-  EXPECT_GT(beyond, 100);
 }
 
 // L_gB_0 -> 0 with a moving obstacle (robot broadside to an obstacle closing in from the side): u_o stays

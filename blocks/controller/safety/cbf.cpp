@@ -28,6 +28,9 @@ const ParamTable<CbfParams>& CbfParams::param_table() {
       real_field(&CbfParams::precedence_band, "precedence_band", "", Interval::above(0),
                  "yaw_precedence: the opposing tracker yaw is taken out in full once I >= (1 + band) J, in part "
                  "between J and that (continuity at activation, D24)"),
+      real_field(&CbfParams::precedence_speed, "precedence_speed", "m/s", Interval::above(0),
+                 "yaw_precedence: in full while the surge of u_c + u_o is at most this speed, none from twice it "
+                 "(a robot that moves is not held by the cancellation, D24)"),
       real_field(&CbfParams::cancel_ratio, "cancel_ratio", "", Interval{0, 1, true, true},
                  "'cancelling' when the yaw of u_c + u_o is below this fraction of the turning term (D24)"),
       real_field(&CbfParams::creep_speed, "creep_speed", "m/s", Interval::above(0),
@@ -152,15 +155,18 @@ CbfOutput cbf_avoidance(const Pose2& pose, const VelocityCommand& u_c, const Obs
   } else {
     out.u_o.u = -out.I * inv + recovery_surge(pose, obstacles, b, params);
   }
-  // D24: while active the turning term takes precedence over a tracker yaw that opposes it. The share of that yaw
-  // taken out grows from 0 at activation (I = J, where r_turn = 0 too, so the yaw stays continuous there) to all
-  // of it once I >= (1 + precedence_band) J.
+  // D24: while active the turning term takes precedence over a tracker yaw that opposes it, where the sum of the
+  // two would leave the robot creeping. The share of that yaw taken out grows from 0 at activation (I = J, where
+  // r_turn = 0 too, so the yaw stays continuous there) to all of it once I >= (1 + precedence_band) J, and from 0
+  // at a surge of 2 precedence_speed to all of it at precedence_speed and below (faster, the printed sum is kept).
+  const double u_a = u_c.u + out.u_o.u;
   const bool opposed = u_c.r * out.r_turn < 0.0;
   const double band = params.precedence_band * out.J;
-  const double share = band > 0.0 ? std::min(1.0, (out.I - out.J) / band) : 1.0;
-  out.u_o.r = params.yaw_precedence && opposed ? out.r_turn - share * u_c.r : out.r_turn;
+  const double past_activation = band > 0.0 ? std::min(1.0, (out.I - out.J) / band) : 1.0;
+  const double creeping = std::clamp(2.0 - std::abs(u_a) / params.precedence_speed, 0.0, 1.0);
+  const double share = params.yaw_precedence && opposed ? past_activation * creeping : 0.0;
+  out.u_o.r = out.r_turn - share * u_c.r;
   const double r_a = u_c.r + out.u_o.r;
-  const double u_a = u_c.u + out.u_o.u;
   out.cancelling = opposed && std::abs(r_a) < params.cancel_ratio * std::abs(out.r_turn) &&
                    std::abs(u_a) < params.creep_speed;
   return out;

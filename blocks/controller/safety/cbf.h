@@ -65,7 +65,8 @@ struct CbfParams {
   double recovery_speed = 0.2;      // [m/s] capped at this speed
   // D24, no silent cancellation. false: u_o.r is the turning term alone, whatever the tracker's yaw is.
   bool yaw_precedence = true;
-  double precedence_band = 0.1;  // [-] the opposing tracker yaw is taken out in full once I >= (1 + band) J
+  double precedence_band = 0.1;  // [-] the opposing tracker yaw is taken out in full once I >= (1 + band) J ...
+  double precedence_speed = 0.3;  // [m/s] ... and the surge of u_c + u_o is at most this (none at twice this)
   double cancel_ratio = 0.25;  // [-] 'cancelling' when |yaw of u_c + u_o| < cancel_ratio |r_turn| against the
                                // tracker's yaw ...
   double creep_speed = 0.1;    // [m/s] ... while |surge of u_c + u_o| < creep_speed
