@@ -165,7 +165,7 @@ CbfOutput cbf_avoidance(const Pose2& pose, const VelocityCommand& u_c, const Obs
   const double past_activation = band > 0.0 ? std::min(1.0, (out.I - out.J) / band) : 1.0;
   const double creeping = std::clamp(2.0 - std::abs(u_a) / params.precedence_speed, 0.0, 1.0);
   const double share = params.yaw_precedence && opposed ? past_activation * creeping : 0.0;
-  out.u_o.r = out.r_turn - share * u_c.r;
+  out.u_o.r = share > 0.0 ? out.r_turn - share * u_c.r : out.r_turn;
   const double r_a = u_c.r + out.u_o.r;
   out.cancelling = opposed && std::abs(r_a) < params.cancel_ratio * std::abs(out.r_turn) &&
                    std::abs(u_a) < params.creep_speed;
