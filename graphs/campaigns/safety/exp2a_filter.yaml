@@ -4,6 +4,7 @@
 # against the obstacles (the moving ones by their velocity), the scene's five tree lines and the Husky's limits.
 #   trellis sweep graphs/campaigns/safety_exp2a_operator.yaml --graph graphs/campaigns/safety/exp2a_filter.yaml -o DIR
 base: exp2a_cbf.yaml
+remove: [{metric: cbf_cancelling_s}]   # the paper's CBF's cancellation metric (D24): this controller has no such output
 name: safety_exp2a_filter
 blocks:
   controller:

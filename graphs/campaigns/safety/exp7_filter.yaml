@@ -5,6 +5,7 @@
 # graphs/exp7_filtered.yaml for the disturbance and the localisation's error.
 #   trellis sweep graphs/campaigns/safety_exp7_field.yaml --graph graphs/campaigns/safety/exp7_filter.yaml -o DIR
 base: exp7_cbf.yaml
+remove: [{metric: cbf_cancelling_s}]   # the paper's CBF's cancellation metric (D24): this controller has no such output
 name: safety_exp7_filter
 blocks:
   controller:

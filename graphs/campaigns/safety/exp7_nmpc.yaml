@@ -3,6 +3,7 @@
 # docs/nmpc.md (graphs/exp4.yaml does the same to Exp 2). The CBF block stays disabled, for its logged outputs.
 #   trellis sweep graphs/campaigns/safety_exp7_field.yaml --graph graphs/campaigns/safety/exp7_nmpc.yaml -o DIR
 base: exp7_cbf.yaml
+remove: [{metric: cbf_cancelling_s}]   # the paper's CBF's cancellation metric (D24): this controller has no such output
 name: safety_exp7_nmpc
 blocks:
   controller:
