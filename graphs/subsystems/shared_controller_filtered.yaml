@@ -90,6 +90,7 @@ outputs:
   I: cbf.I
   J: cbf.J
   cbf_active: cbf.active
+  cbf_cancelling: cbf.cancelling  # D24: the tracker's yaw cancels the CBF's turn while the robot creeps
   clearance: cbf.clearance     # dis2obs of the nearest obstacle, Eq. (48)
   lambda: tracker.lambda
   V: tracker.V
