@@ -85,6 +85,12 @@ struct CompiledMetric {
   Reduce reduce = Reduce::Last;
   double from_time = -1e300;
   double until_time = 1e300;
+  // The `while:` gate (MetricGateSpec): its elements' offset and width (0: no gate), the values they must equal
+  // (empty: non-zero), and the seconds the gate must have been open.
+  int gate_offset = 0;
+  int gate_width = 0;
+  std::vector<double> gate_equals;
+  double gate_after = 0;
 };
 
 struct CompiledGraph {

@@ -476,7 +476,21 @@ void Compiler::outputs_used_by_log_and_metrics() {
                                       m.signal.port + "[0]'");
         continue;
       }
-      g_->metrics.push_back({m.name, offset, r->second, m.from_time.value_or(-1e300), m.until_time.value_or(1e300)});
+      CompiledMetric compiled{m.name, offset, r->second, m.from_time.value_or(-1e300), m.until_time.value_or(1e300)};
+      if (m.gate) {
+        const auto [gate_offset, gate_width] = g_->resolve_output(m.gate->signal);
+        if (!m.gate->equals.empty() && static_cast<int>(m.gate->equals.size()) != gate_width) {
+          sink_.error(m.gate->equals_loc, "metric '" + m.name + "': 'while' compares " + std::to_string(gate_width) +
+                                       " element(s) of '" + m.gate->signal.str() + "' with " +
+                                       std::to_string(m.gate->equals.size()) + " value(s) in 'equals'; give one per element");
+          continue;
+        }
+        compiled.gate_offset = gate_offset;
+        compiled.gate_width = gate_width;
+        compiled.gate_equals = m.gate->equals;
+        compiled.gate_after = m.gate->after;
+      }
+      g_->metrics.push_back(std::move(compiled));
     } catch (const GraphError& e) {
       for (const auto& d : e.diagnostics()) sink_.error(d.where, d.message);
     }

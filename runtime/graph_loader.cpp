@@ -449,7 +449,10 @@ void Loader::resolve_exported_refs() {
   }
   g_.wires = std::move(wires);
   for (PortRef& r : g_.logged) resolve_output(r);
-  for (MetricSpec& m : g_.metrics) resolve_output(m.signal);
+  for (MetricSpec& m : g_.metrics) {
+    resolve_output(m.signal);
+    if (m.gate) resolve_output(m.gate->signal);
+  }
   for (PlotSpec& p : g_.plots) {
     for (PanelSpec& panel : p.panels) {
       for (SeriesSpec& s : panel.series) {

@@ -84,6 +84,8 @@ class Loader {
   void parse_wires(const YAML::Node& wires, const std::string& file, const std::string& prefix);
   void parse_log(const YAML::Node& log, const std::string& file, const std::string& prefix);
   void parse_metrics(const YAML::Node& metrics, const std::string& file);
+  std::optional<MetricGateSpec> parse_metric_gate(const YAML::Node& gate, const std::string& file,
+                                                  const std::string& metric);
   void parse_plots(const YAML::Node& plots, const std::string& file, const std::string& base_dir);
   void parse_exports(const YAML::Node& root, const std::string& file, const std::string& prefix, Exports& out);
   void parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,

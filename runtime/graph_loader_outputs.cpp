@@ -51,7 +51,7 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
       sink_.error(loc_of(m, file), "metric '" + spec.name + "' needs 'signal' and 'reduce'");
       continue;
     }
-    check_keys(m, file, {"signal", "reduce", "from", "until"}, "metric '" + spec.name + "'");
+    check_keys(m, file, {"signal", "reduce", "from", "until", "while"}, "metric '" + spec.name + "'");
     auto ref = ref_of(m["signal"], file, "");
     if (!ref) continue;
     spec.signal = *ref;
@@ -73,10 +73,65 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
       sink_.error(loc_of(m["until"], file), "metric '" + spec.name + "': 'until' is before 'from'");
       continue;
     }
+    if (m["while"] && !(spec.gate = parse_metric_gate(m["while"], file, spec.name))) continue;
     // A variant (base:) redefines a metric by giving it the same name.
     std::erase_if(g_.metrics, [&](const MetricSpec& old) { return old.name == spec.name; });
     g_.metrics.push_back(std::move(spec));
   }
+}
+
+// `while: SIGNAL` or `while: {signal: SIGNAL, equals: V or [V, ...], after: SECONDS}` (MetricGateSpec).
+std::optional<MetricGateSpec> Loader::parse_metric_gate(const YAML::Node& gate, const std::string& file,
+                                                        const std::string& metric) {
+  const std::string where = "metric '" + metric + "': 'while'";
+  MetricGateSpec spec;
+  spec.loc = loc_of(gate, file);
+  if (gate.IsScalar()) {
+    auto ref = ref_of(gate, file, "");
+    if (!ref) return std::nullopt;
+    spec.signal = *ref;
+    return spec;
+  }
+  if (!gate.IsMap() || !gate["signal"]) {
+    sink_.error(spec.loc, where + " is a signal 'block.port[i]' or a map {signal, equals, after}");
+    return std::nullopt;
+  }
+  check_keys(gate, file, {"signal", "equals", "after"}, where);
+  auto ref = ref_of(gate["signal"], file, "");
+  if (!ref) return std::nullopt;
+  spec.signal = *ref;
+  auto finite = [](const YAML::Node& n, double& value) {
+    if (!n.IsScalar()) return false;
+    try {
+      value = n.as<double>();
+    } catch (const YAML::Exception&) {
+      return false;
+    }
+    return std::isfinite(value);
+  };
+  if (const YAML::Node equals = gate["equals"]) {
+    spec.equals_loc = loc_of(equals, file);
+    const bool list = equals.IsSequence();
+    for (std::size_t i = 0; i < (list ? equals.size() : 1); ++i) {
+      double value = NAN;
+      if (!finite(list ? equals[i] : equals, value)) {
+        sink_.error(loc_of(list ? equals[i] : equals, file), where + ": 'equals' is a finite number or a list of them, one per element of the signal");
+        return std::nullopt;
+      }
+      spec.equals.push_back(value);
+    }
+    if (spec.equals.empty()) {
+      sink_.error(loc_of(equals, file), where + ": 'equals' is an empty list; give one value per element of the signal");
+      return std::nullopt;
+    }
+  }
+  if (const YAML::Node after = gate["after"]) {
+    if (!finite(after, spec.after) || spec.after < 0) {
+      sink_.error(loc_of(after, file), where + ": 'after' is a finite time in seconds, 0 or more");
+      return std::nullopt;
+    }
+  }
+  return spec;
 }
 
 void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const std::string& base_dir) {

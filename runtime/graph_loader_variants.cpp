@@ -88,7 +88,7 @@ void Loader::erase_blocks(const std::string& name, bool keep_wires_to_name) {
     it = it->first == name || inside(it->first) ? instances_.erase(it) : std::next(it);
   std::erase_if(g_.wires, [&](const WireSpec& w) { return gone(w.from) || gone(w.to); });
   std::erase_if(g_.logged, gone);
-  std::erase_if(g_.metrics, [&](const MetricSpec& m) { return gone(m.signal); });
+  std::erase_if(g_.metrics, [&](const MetricSpec& m) { return gone(m.signal) || (m.gate && gone(m.gate->signal)); });
   for (PlotSpec& p : g_.plots) {
     for (PanelSpec& panel : p.panels) {
       std::erase_if(panel.series, [&](const SeriesSpec& x) { return gone(x.y) || (x.x && gone(*x.x)); });

@@ -116,12 +116,23 @@ struct WireSpec {
   PortRef to;
 };
 
+// A metric's `while:` gate: the samples count only where `signal` (one or more elements) equals `equals` element by
+// element (every element non-zero when `equals` is empty), from `after` seconds after the gate opened.
+struct MetricGateSpec {
+  PortRef signal;
+  std::vector<double> equals;
+  double after = 0;
+  SourceLoc loc;
+  SourceLoc equals_loc;
+};
+
 struct MetricSpec {
   std::string name;
   PortRef signal;
   std::string reduce;  // see metrics.h
   std::optional<double> from_time;
   std::optional<double> until_time;
+  std::optional<MetricGateSpec> gate;
   SourceLoc loc;
 };
 

@@ -90,6 +90,13 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
       metric["reduce"] = m.reduce;
       if (m.from_time) metric["from"] = param_to_yaml(*m.from_time);
       if (m.until_time) metric["until"] = param_to_yaml(*m.until_time);
+      if (m.gate) {
+        YAML::Node gate(YAML::NodeType::Map);
+        gate["signal"] = m.gate->signal.str();
+        if (!m.gate->equals.empty()) gate["equals"] = param_to_yaml(m.gate->equals);
+        if (m.gate->after != 0) gate["after"] = param_to_yaml(m.gate->after);
+        metric["while"] = gate;
+      }
       metric.SetStyle(YAML::EmitterStyle::Flow);
       metrics[m.name] = metric;
     }

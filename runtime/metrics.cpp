@@ -54,12 +54,29 @@ void MetricsReport::write_json(const std::string& path) const { write_file_atomi
 
 SignalMetrics::SignalMetrics(const CompiledGraph& graph) : graph_(graph), accumulators_(graph.metrics.size()) {}
 
+// Whether the `while:` gate lets the sample at t count: the gate is open when its elements equal the values (are
+// non-zero without values), and the sample counts once it has been open `gate_after` seconds without a break.
+bool SignalMetrics::gate_counts(const CompiledMetric& m, double t, Accumulator& a) const {
+  bool open = true;
+  for (int j = 0; j < m.gate_width && open; ++j) {
+    const double g = graph_.signals[m.gate_offset + j];
+    open = m.gate_equals.empty() ? g != 0.0 : g == m.gate_equals[j];
+  }
+  if (!open) {
+    a.gate_open = false;
+    return false;
+  }
+  if (!a.gate_open) a.gate_open = true, a.gate_opened_at = t;
+  return t - a.gate_opened_at >= m.gate_after;
+}
+
 void SignalMetrics::on_step(std::int64_t, double t) {
   for (std::size_t i = 0; i < graph_.metrics.size(); ++i) {
     const CompiledMetric& m = graph_.metrics[i];
     if (t < m.from_time || t > m.until_time) continue;
-    const double v = graph_.signals[m.offset];
     Accumulator& a = accumulators_[i];
+    if (m.gate_width > 0 && !gate_counts(m, t, a)) continue;
+    const double v = graph_.signals[m.offset];
     if (a.samples == 0) {
       a.min = a.max = v;
     } else {

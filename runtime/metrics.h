@@ -5,6 +5,8 @@
 // Reductions over the samples of one element between `from` and `until`:
 //   min, max, max_abs, mean, rms, last; integral (sum of value * base period); time_nonzero (seconds with
 //   value != 0); count_rising (transitions from 0 to non-zero).
+// With a `while:` gate only the samples where the gate signal equals its values (is non-zero) count, from `after`
+// seconds after the gate opened (for instance the command while an intent is active, after a settling time).
 
 #include <cstdint>
 #include <string>
@@ -41,7 +43,10 @@ class SignalMetrics final : public StepObserver {
     double min = 0, max = 0, max_abs = 0, sum = 0, sum_squares = 0, last = 0, nonzero_ticks = 0;
     std::int64_t samples = 0, rising = 0;
     bool previous_nonzero = false;
+    bool gate_open = false;
+    double gate_opened_at = 0;
   };
+  bool gate_counts(const CompiledMetric& m, double t, Accumulator& a) const;
   const CompiledGraph& graph_;
   std::vector<Accumulator> accumulators_;
 };

@@ -217,5 +217,26 @@ TEST(HostileGraph, MetricTimesMustBeFiniteAndInOrder) {
   EXPECT_TRUE(errors_of(metric("from: 0.5, until: 1")).empty());
 }
 
+TEST(HostileGraph, AMetricsWhileGateIsASignalWithValuesOnePerElementAndATimeAfter) {
+  auto metric = [](const std::string& gate) {
+    return "clock: {base_period: 0.01, duration: 1}\nblocks:\n  c: {type: sources.constant, params: {value: [1, 2]}}\n"
+           "metrics:\n  m: {signal: \"c.y[0]\", reduce: max, while: " + gate + "}\n";
+  };
+  EXPECT_EQ(joined(errors_of(metric("{signal: c.y, equals: [1, soon]}"))),
+            "5:71: metric 'm': 'while': 'equals' is a finite number or a list of them, one per element of the signal\n");
+  EXPECT_EQ(joined(errors_of(metric("{signal: c.y, equals: []}"))),
+            "5:67: metric 'm': 'while': 'equals' is an empty list; give one value per element of the signal\n");
+  EXPECT_EQ(joined(errors_of(metric("{signal: c.y, after: -1}"))),
+            "5:66: metric 'm': 'while': 'after' is a finite time in seconds, 0 or more\n");
+  EXPECT_EQ(joined(errors_of(metric("{signal: c.y, equals: [1]}"))),
+            "5:67: metric 'm': 'while' compares 2 element(s) of 'c.y' with 1 value(s) in 'equals'; give one per element\n");
+  EXPECT_EQ(joined(errors_of(metric("{equals: 1}"))),
+            "5:45: metric 'm': 'while' is a signal 'block.port[i]' or a map {signal, equals, after}\n");
+  EXPECT_NE(joined(errors_of(metric("{signal: c.y, until: 1}"))).find("until"), std::string::npos);
+  EXPECT_NE(joined(errors_of(metric("c.z"))).find("'z'"), std::string::npos);
+  EXPECT_TRUE(errors_of(metric("{signal: c.y, equals: [1, 2], after: 0.5}")).empty());
+  EXPECT_TRUE(errors_of(metric("\"c.y[1]\"")).empty());
+}
+
 }  // namespace
 }  // namespace trellis

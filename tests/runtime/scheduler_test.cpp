@@ -270,5 +270,43 @@ metrics:
   EXPECT_TRUE(fs::exists(dir / "metrics.json"));
 }
 
+// A `while:` gate: only the samples where the gate signal holds count, from `after` seconds after it opened, and a
+// gate that closes and opens again waits `after` again. The window: open on [2, 6) and [8, 10].
+TEST(Run, AMetricWithAWhileGateCountsOnlyTheSamplesWhereTheGateHolds) {
+  auto g = compile_text(R"(
+clock: {base_period: 0.1, duration: 10}
+blocks:
+  time: {type: sources.clock}
+  one: {type: sources.constant, params: {value: [1]}}
+  opens: {type: sources.step, params: {step_time: 2, initial: [0], final: [1]}}
+  closes: {type: sources.step, params: {step_time: 6, initial: [0], final: [-1]}}
+  reopens: {type: sources.step, params: {step_time: 8, initial: [0], final: [1]}}
+  window: {type: math.sum, params: {signs: "+++"}}
+  pair: {type: sources.step, params: {step_time: 4, initial: [0, 1], final: [2, 1]}}
+wires:
+  - opens.y -> window.u1
+  - closes.y -> window.u2
+  - reopens.y -> window.u3
+metrics:
+  open_s: {signal: "one.y[0]", reduce: time_nonzero, while: "window.y[0]"}
+  open_first: {signal: time.t, reduce: min, while: "window.y[0]"}
+  settled_s: {signal: "one.y[0]", reduce: time_nonzero, while: {signal: "window.y[0]", after: 1}}
+  settled_first: {signal: time.t, reduce: min, while: {signal: "window.y[0]", after: 1}}
+  settled_late_first: {signal: time.t, reduce: min, from: 7, while: {signal: "window.y[0]", after: 1}}
+  pair_first: {signal: time.t, reduce: min, while: {signal: pair.y, equals: [2, 1]}}
+  never: {signal: time.t, reduce: max, while: {signal: pair.y, equals: [2, 0]}}
+)");
+  const fs::path dir = fs::temp_directory_path() / "trellis_metric_gates";
+  const RunResult r = run_simulation(*g, dir.string());
+  auto value = [&](const char* name) { return std::get<double>(*r.metrics.find(name)); };
+  EXPECT_NEAR(value("open_s"), 0.1 * (40 + 21), 1e-12);     // ticks 2.0 .. 5.9 and 8.0 .. 10.0
+  EXPECT_NEAR(value("open_first"), 2.0, 1e-12);
+  EXPECT_NEAR(value("settled_s"), 0.1 * (30 + 11), 1e-12);  // 3.0 .. 5.9 and 9.0 .. 10.0
+  EXPECT_NEAR(value("settled_first"), 3.0, 1e-12);
+  EXPECT_NEAR(value("settled_late_first"), 9.0, 1e-12);     // from 7 s: the gate of 8 s, settled at 9 s
+  EXPECT_NEAR(value("pair_first"), 4.0, 1e-12);             // both elements equal from the step on
+  EXPECT_TRUE(std::isnan(value("never"))) << "no sample: no value";
+}
+
 }  // namespace
 }  // namespace trellis
