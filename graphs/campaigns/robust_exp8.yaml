@@ -4,8 +4,9 @@
 # obstacles.static rows named as in the scene; the moving obstacle's start and line), (d) the operator's remnant
 # seed (the graph's seed; the campaign gives the operator a remnant of 0.02, the shipped graph has none). The
 # operator sees where Obs2 is: its turn round Obs2 (intent 1) is centred on the moved cone. The claims of the
-# scenario test Exp8FieldSharedControl... are the predicates, except the avoidance sides (exp8 has no per-obstacle
-# side metric). Results: docs/robustness-exp8.md.
+# scenario test Exp8FieldSharedControl... are the predicates: the avoidance sides (monitor.closest_pass), the
+# clearances, no tree line crossed, and the stop, read while the operator's stop intent is active (the metrics'
+# `while:` gate), wherever the robot's timing puts it. Results: docs/robustness-exp8.md.
 #   trellis sweep graphs/campaigns/robust_exp8.yaml --jobs 2
 name: robust_exp8
 graph: ../exp8.yaml
@@ -34,7 +35,13 @@ vary:
 pass:
   - min_obstacle_clearance >= 0   # no safe circle entered, at any base tick
   - row_crossings == 0            # no tree line crossed
-  - max_speed_stop < 0.1          # the stop at 100 s stops the robot (from 103 s: 3 s to settle)
+  - moving_side == -1             # the moving obstacle, Obs1 and Obs3 on their left (the CBF's left turn) ...
+  - obs1_side == -1
+  - obs3_side == -1
+  - obs2_side == 1                # ... Obs2 on its right, the operator's pass outside the near turn
+  - stop_started_at < 100.05      # the operator's stop starts at 100 s ...
+  - stop_s > 14.9                 # ... and lasts its 15 s
+  - max_speed_stop < 0.1          # the stop stops the robot (while the stop intent is active, from 3 s on)
   - max_u_a_stop > 1              # "the surge control increases to u > 1 m/s" while stopped
   - e_xy_max_stop > 2             # the error exceeds the 2 m threshold during the stop ...
   - e_xy_max_stop < 4             # ... and stays below e_max
