@@ -8,7 +8,12 @@
 # operator terms below) forces the avoidance of Obs2 to the right, round the open outside of the near (left)
 # headland turn, and then holds the stick at rest from t = 100 s for 15 s: the robot stops, lambda scaling (V > c)
 # and time scaling become active (Figs. 18, 19).
-# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
+# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2), but with K = 0.5: every
+# obstacle the CBF takes here is overtaken (the moving one, 0.35 m/s closing speed) or static, and with K = 1 the
+# avoidance starts only 0.34 m before the moving obstacle's safe circle (0.72 m before Obs1's), too late to turn
+# round an obstacle 0.25 m off the robot's line at r_max; K = 0.5 starts it at 0.62 m (1.07 m). exp2a and exp7
+# keep K = 1 for their head-on obstacle (1.7 m/s closing), where a smaller K crosses tree lines (X2).
+# docs/robustness-exp8.md.
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
 # tracking, rows, clearance, limits.
@@ -66,7 +71,7 @@ blocks:
     include: subsystems/shared_controller.yaml
     params:
       tracker/reference.file: orchards/lido_field_serpentine.csv
-      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
+      cbf: {K: 0.5, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
     type: monitor.tracking_error
   rows:
