@@ -14,6 +14,8 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0]}
+  base_limiter:                # the robot base's own limits, as on the Husky (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
   stick:
     type: hmi.stick
   operator:
@@ -27,8 +29,9 @@ blocks:
       remnant: 0.05                  # Levison's remnant; the graph's seed draws it
       intents:
         # "The moving obstacle ... overtaken" (met first, aisle 1, both going +X): within 3.5 m of it, overtake it
-        # on its right, 0.3 m beyond its safe circle, at 0.6 m/s (it does 0.35 m/s); let go once it is abeam.
-        - {do: pass, when: near, obstacle: Moving, within: 3.5, side: right, margin: 0.3, speed: 0.6}
+        # on its right, 0.4 m beyond its safe circle, at 0.6 m/s (it does 0.35 m/s); let go once it is abeam.
+        # (0.4 m and Obs2's 3.0 m below since the base's limits, issue 14: docs/robustness-exp2.md.)
+        - {do: pass, when: near, obstacle: Moving, within: 3.5, side: right, margin: 0.4, speed: 0.6}
         # Obs1, 0.1 m to the robot's right in aisle 2 (going -X): once in that aisle (Obs1 is 2.8 m from aisle 1's
         # centre), within 4 m of it, slow to 0.3 m/s and pass it on its left (the wider side), 0.3 m beyond its
         # safe circle (the 0.6 m to the tree line with the cone 0.25 m nearer it), then back onto the aisle's
@@ -36,10 +39,10 @@ blocks:
         - {do: release, when: region, x_min: 0, x_max: 30, y_min: 1.6, y_max: 3.8}
         - {do: pass, when: near, obstacle: Obs1, within: 4.0, side: left, margin: 0.3, speed: 0.3}
         - {do: follow, x: 0, y: 2.7, heading: 3.14159, speed: 0.5, duration: 4}
-        # Obs2, inside the near headland turn: within 2.5 m of it, go round the outside of the turn, a right turn
+        # Obs2, inside the near headland turn: within 3.0 m of it, go round the outside of the turn, a right turn
         # at 1.6 m round the cone (1 m beyond its safe circle, for a cone up to 0.35 m off), until heading along
         # the next aisle (+X); then onto that aisle's centre.
-        - {do: shortcut, when: near, obstacle: Obs2, within: 2.5, x: -1.2, y: 3.8, side: right, margin: 1.6,
+        - {do: shortcut, when: near, obstacle: Obs2, within: 3.0, x: -1.2, y: 3.8, side: right, margin: 1.6,
            speed: 0.6, heading: 0}
         - {do: follow, x: 0, y: 5.4, heading: 0, speed: 0.6, duration: 3}
         # Obs3, 0.4 m to the robot's left in aisle 4 (going -X): once in that aisle (Obs3 is 2.3 m from aisle 3's
@@ -93,13 +96,15 @@ wires:
   - robot.pose -> operator.pose
   - obstacles.obstacles -> operator.obstacles
   - stick.stick -> operator.stick
-  - controller.u -> robot.u, limits.u
+  - controller.u -> base_limiter.command, limits.u
+  - base_limiter.u -> robot.u
   - robot.pose[0:2] -> tracking.position, clearance.position
   - controller.pose_d[0:2] -> tracking.reference
   - controller.cbf_active -> clearance.active
 log:
   period: 0.05
-  signals: [robot.pose, stick.stick, operator.hand, controller.mapped, controller.u, controller.u_a,
+  signals: [robot.pose, stick.stick, operator.hand, controller.mapped, controller.u, base_limiter.u,
+            controller.u_a,
             controller.u_lambda, controller.u_o, controller.V_h, controller.weights, controller.lambda,
             controller.V, controller.lambda_active, controller.epsilon, controller.time_scale_active,
             controller.pose_d, controller.B, controller.I, controller.J, controller.cbf_active, obstacles.obstacles,
@@ -108,6 +113,11 @@ log:
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
   max_abs_r: {signal: "controller.u[1]", reduce: max_abs}
+  # max_abs_u, max_abs_r: the command; *_executed: what the base executed (1 m/s, 2 rad/s at most)
+  max_abs_u_executed: {signal: "base_limiter.u[0]", reduce: max_abs}
+  max_abs_r_executed: {signal: "base_limiter.u[1]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter.limited[0]", reduce: time_nonzero}   # the base changed u
+  base_limited_r_s: {signal: "base_limiter.limited[1]", reduce: time_nonzero}   # the base changed r
   e_xy_rms: {signal: "tracking.e_xy[0]", reduce: rms}
   e_xy_max: {signal: "tracking.e_xy[0]", reduce: max}
   min_obstacle_clearance: {signal: "clearance.clearance[0]", reduce: min}
