@@ -11,9 +11,9 @@
 # CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2), but with K = 0.5: every
 # obstacle the CBF takes here is overtaken (the moving one, 0.35 m/s closing speed) or static, and with K = 1 the
 # avoidance starts only 0.34 m before the moving obstacle's safe circle (0.72 m before Obs1's), too late to turn
-# round an obstacle 0.25 m off the robot's line at r_max; K = 0.5 starts it at 0.62 m (1.07 m). exp2a and exp7
-# keep K = 1 for their head-on obstacle (1.7 m/s closing), where a smaller K crosses tree lines (X2).
-# docs/robustness-exp8.md.
+# round an obstacle 0.25 m off the robot's line at r_max; K = 0.5 starts it at 0.62 m (1.07 m). The other graphs
+# keep X2's K = 1, chosen with a head-on obstacle (exp2a's, 1.7 m/s closing; X2's aisle test), where a smaller K
+# crosses tree lines. docs/robustness-exp8.md.
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
 # tracking, rows, clearance, limits.
