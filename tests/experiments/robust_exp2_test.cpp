@@ -47,19 +47,19 @@ void expect_every_run_keeps_the_claims(const std::string& name, int samples) {
   if (any != std::string::npos) fs::remove_all(dir);
 }
 
-// Runs the first `samples` runs of graphs/campaigns/<name>.yaml and expects every run completed and no failure of
-// the named predicates (the campaign's others are measured, not asserted).
-void expect_every_run_keeps(const std::string& name, int samples, const std::vector<std::string>& predicates) {
+// Runs graphs/campaigns/<name>.yaml with `samples` per grid point (`runs` in all) and expects every run completed
+// and no failure of the named predicates (the campaign's others are measured, not asserted).
+void expect_every_run_keeps(const std::string& name, int samples, int runs, const std::vector<std::string>& predicates) {
   const fs::path dir = fs::temp_directory_path() / ("trellis_robust_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const Result r = shell(std::string(TRELLIS_CLI) + " sweep graphs/campaigns/" + name + ".yaml -q --jobs 2 --samples " +
                          std::to_string(samples) + " -o " + dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string summary = read(dir / "summary.json");
-  EXPECT_NE(summary.find("\"completed\": " + std::to_string(samples) + ","), std::string::npos) << summary.substr(0, 300);
+  EXPECT_NE(summary.find("\"completed\": " + std::to_string(runs) + ","), std::string::npos) << summary.substr(0, 300);
   bool all_held = true;
   for (const std::string& p : predicates) {
-    const std::string evaluated = "{\"predicate\": \"" + p + "\", \"evaluated\": " + std::to_string(samples) + ", ";
+    const std::string evaluated = "{\"predicate\": \"" + p + "\", \"evaluated\": " + std::to_string(runs) + ", ";
     const auto at = summary.find(evaluated);
     ASSERT_NE(at, std::string::npos) << name << ": no predicate '" << p << "' evaluated in every run";
     const bool held = summary.compare(at + evaluated.size(), 14, "\"failures\": 0,") == 0;
@@ -81,7 +81,7 @@ TEST(RobustExperiments, Exp2aKeepsItsClaimsOverDelaysGainsObstaclePlacesAndSeeds
 // it) and the finish; its clearance and tree-row claims do not hold yet under these variations (the CBF alone at
 // the moving obstacle and Obs1: docs/robustness-exp8.md), so they are measured by the campaign, not asserted here.
 TEST(RobustExperiments, Exp8KeepsItsSidesTheStopAndTheFinishOverDelaysGainsObstaclePlacesAndSeeds) {
-  expect_every_run_keeps("robust_exp8", 24,
+  expect_every_run_keeps("robust_exp8", 3, 30,  // 3 per reaction delay of the grid 0.1-1.0 s
                          {"moving_side == -1", "obs1_side == -1", "obs3_side == -1", "obs2_side == 1", "stop_s > 14.9",
                           "max_speed_stop < 0.1", "finished_s > 0"});
 }
