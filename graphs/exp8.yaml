@@ -84,14 +84,9 @@ blocks:
   limits:
     type: monitor.limits
   time: {type: sources.clock}      # for the stop's start time, a metric
-  # Each obstacle's closest approach (clearance, side) for the claims as metrics (graphs/campaigns/robust_exp8.yaml).
-  pass_moving: {type: monitor.closest_pass, params: {obstacle: Moving}}
-  pass_obs1: {type: monitor.closest_pass, params: {obstacle: Obs1}}
-  pass_obs2: {type: monitor.closest_pass, params: {obstacle: Obs2}}
-  pass_obs3: {type: monitor.closest_pass, params: {obstacle: Obs3}}
 wires:
   - disturbance.d -> robot.d
-  - robot.pose -> gnss.pose, imu.pose, rows.pose, pass_moving.pose, pass_obs1.pose, pass_obs2.pose, pass_obs3.pose
+  - robot.pose -> gnss.pose, imu.pose, rows.pose
   - robot.pose[0:2] -> tracking.position, clearance.position
   - controller.pose_d[0:2] -> tracking.reference
   - controller.cbf_active -> clearance.active
@@ -102,8 +97,7 @@ wires:
   - imu.stamp -> pose.imu_stamp
   - imu.valid -> pose.imu_valid
   - pose.pose -> controller.pose
-  - obstacles.obstacles -> controller.obstacles, clearance.obstacles, pass_moving.obstacles, pass_obs1.obstacles,
-      pass_obs2.obstacles, pass_obs3.obstacles
+  - obstacles.obstacles -> controller.obstacles, clearance.obstacles
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
@@ -148,15 +142,6 @@ metrics:
   max_speed_stop: {signal: "controller.u[0]", reduce: max_abs, while: {signal: operator.intent, equals: [2, 1], after: 3}}
   max_u_a_stop: {signal: "controller.u_a[0]", reduce: max, while: {signal: operator.intent, equals: [2, 1]}}
   e_xy_max_stop: {signal: "tracking.e_xy[0]", reduce: max, while: {signal: operator.intent, equals: [2, 1]}}
-  # The closest approach to each obstacle: clearance to its safe circle [m] and side (+1: passed on its right).
-  moving_clearance: {signal: "pass_moving.clearance[0]", reduce: last}
-  moving_side: {signal: "pass_moving.side[0]", reduce: last}
-  obs1_clearance: {signal: "pass_obs1.clearance[0]", reduce: last}
-  obs1_side: {signal: "pass_obs1.side[0]", reduce: last}
-  obs2_clearance: {signal: "pass_obs2.clearance[0]", reduce: last}
-  obs2_side: {signal: "pass_obs2.side[0]", reduce: last}
-  obs3_clearance: {signal: "pass_obs3.clearance[0]", reduce: last}
-  obs3_side: {signal: "pass_obs3.side[0]", reduce: last}
   e_xy_measured_rms: {signal: "controller.e_xy[0]", reduce: rms}
   pose_stale_s: {signal: "pose.stale[0]", reduce: time_nonzero}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}

@@ -9,7 +9,7 @@
 # `while:` gate), wherever the robot's timing puts it. Results: docs/robustness-exp8.md.
 #   trellis sweep graphs/campaigns/robust_exp8.yaml --jobs 2
 name: robust_exp8
-graph: ../exp8.yaml
+graph: exp8_passes.yaml      # exp8.yaml with the per-obstacle closest approach
 seed: 8008
 samples: 10
 set:

@@ -10,8 +10,7 @@
 name: operator
 description: "Operator station (operator model and stick model on loopback): Joy out, pose and force-feedback target in."
 base: ../exp8.yaml
-remove: [robot, base_limiter, gnss, imu, pose, disturbance, controller, tracking, rows, clearance, limits, pass_moving,
-         pass_obs1, pass_obs2, pass_obs3]
+remove: [robot, base_limiter, gnss, imu, pose, disturbance, controller, tracking, rows, clearance, limits]
 clock: {base_period: 0.01, duration: forever}
 blocks:
   seen:                        # the robot's pose as the station receives it (in place of the operator's eyes)

@@ -20,9 +20,7 @@
 name: robot
 description: Field experiment controller on the robot, bound to DDS (cmd_vel, pose, joy, obstacles, telemetry).
 base: ../exp8.yaml
-# pass_*: the simulation's per-cone monitors (monitor.closest_pass) find the cones by their scene names, which the
-# obstacle reader's records do not carry.
-remove: [robot, base_limiter, gnss, imu, disturbance, operator, pass_moving, pass_obs1, pass_obs2, pass_obs3]
+remove: [robot, base_limiter, gnss, imu, disturbance, operator]
 clock: {base_period: 0.01, duration: forever}
 blocks:
   robot:
