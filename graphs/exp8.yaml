@@ -8,7 +8,12 @@
 # operator terms below) forces the avoidance of Obs2 to the right, round the open outside of the near (left)
 # headland turn, and then holds the stick at rest from t = 100 s for 15 s: the robot stops, lambda scaling (V > c)
 # and time scaling become active (Figs. 18, 19).
-# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2).
+# CBF tuned for the 2.7 m aisles as in exp2a.yaml (docs/paper.md, "Experiments", X2), but with K = 0.5: every
+# obstacle the CBF takes here is overtaken (the moving one, 0.35 m/s closing speed) or static, and with K = 1 the
+# avoidance starts only 0.34 m before the moving obstacle's safe circle (0.72 m before Obs1's), too late to turn
+# round an obstacle 0.25 m off the robot's line at r_max; K = 0.5 starts it at 0.62 m (1.07 m). The other graphs
+# keep X2's K = 1, chosen with a head-on obstacle (exp2a's, 1.7 m/s closing; X2's aisle test), where a smaller K
+# crosses tree lines. docs/robustness-exp8.md.
 # This graph is also the base of the deployment (graphs/deploy/*.yaml replace robot, pose, stick, obstacles by
 # name): keep the block names robot, stick, operator, obstacles, controller, disturbance, gnss, imu, pose,
 # tracking, rows, clearance, limits.
@@ -68,7 +73,7 @@ blocks:
     include: subsystems/shared_controller.yaml
     params:
       tracker/reference.file: orchards/lido_field_serpentine.csv
-      cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
+      cbf: {K: 0.5, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left}
   tracking:
     type: monitor.tracking_error
   rows:
@@ -78,6 +83,7 @@ blocks:
     type: monitor.obstacle_distance
   limits:
     type: monitor.limits
+  time: {type: sources.clock}      # for the stop's start time, a metric
 wires:
   - disturbance.d -> robot.d
   - robot.pose -> gnss.pose, imu.pose, rows.pose
@@ -129,10 +135,14 @@ metrics:
   cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
   cbf_activations: {signal: "controller.cbf_active[0]", reduce: count_rising}
   cbf_cancelling_s: {signal: "controller.cbf_cancelling[0]", reduce: time_nonzero}   # D24: CBF turn cancelled by the tracker
-  # the stop (t = 100 s to 115 s): the command after 3 s to settle, the automatic command the operator overrides
-  max_speed_stop: {signal: "controller.u[0]", reduce: max_abs, from: 103, until: 114.7}
-  max_u_a_stop: {signal: "controller.u_a[0]", reduce: max, from: 100, until: 115}
-  e_xy_max_stop: {signal: "tracking.e_xy[0]", reduce: max, from: 100, until: 115}
+  # The stop: while the operator's stop intent (intents[2]) is active (operator.intent = [2, 1]), wherever the
+  # robot's timing puts it: the command from 3 s on (the reaction delay, up to 1 s, and the braking), the automatic
+  # command the operator overrides, the error that grows meanwhile.
+  stop_started_at: {signal: time.t, reduce: min, while: {signal: operator.intent, equals: [2, 1]}}
+  stop_s: {signal: "operator.intent[1]", reduce: time_nonzero, while: {signal: operator.intent, equals: [2, 1]}}
+  max_speed_stop: {signal: "controller.u[0]", reduce: max_abs, while: {signal: operator.intent, equals: [2, 1], after: 3}}
+  max_u_a_stop: {signal: "controller.u_a[0]", reduce: max, while: {signal: operator.intent, equals: [2, 1]}}
+  e_xy_max_stop: {signal: "tracking.e_xy[0]", reduce: max, while: {signal: operator.intent, equals: [2, 1]}}
   e_xy_measured_rms: {signal: "controller.e_xy[0]", reduce: rms}
   pose_stale_s: {signal: "pose.stale[0]", reduce: time_nonzero}
   limits_exceeded_s: {signal: "limits.exceeded[0]", reduce: time_nonzero}
