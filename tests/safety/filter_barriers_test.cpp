@@ -162,5 +162,31 @@ TEST(FilterBarriers, BrakeReachesRestAtTheLargestRates) {
   EXPECT_EQ(rest.r, 0.0);
 }
 
+// A moving obstacle's margin is its closing speed's stopping distance: 0 for a follower that keeps a receding
+// obstacle's pace and for a robot that recedes from an approaching one, (max_u + v)^2 / (2 max_du) head-on at
+// full speed. A follower 0.2 m beyond the grown circle of an obstacle receding at its own speed passes unfiltered
+// (with a fixed head-on buffer, 0.30 m at 0.35 m/s, the aisle follower of Exp 2A was braked to a stop).
+TEST(FilterBarriers, AMovingObstaclesMarginIsTheStoppingDistanceOfTheClosingSpeed) {
+  const Pose2 pose{0, 0, 0};
+  const Obstacle ahead{1.0, 0.0, 0.35, 0.0, 0.6};  // moving away along +X
+  Barrier b = obstacle_barrier(pose, ahead, kParams.lookahead, 0.0);
+  b.margin = Barrier::Margin::closing;
+  EXPECT_NEAR(closing_margin(b, {0.35, 0.0}, kParams), 0.0, 1e-12);             // keeping its pace
+  EXPECT_NEAR(closing_margin(b, {0.85, 0.0}, kParams), 0.25 / 6.0, 1e-12);      // closing at 0.5 m/s
+  const Obstacle coming{1.0, 0.0, -0.5, 0.0, 0.6};  // head-on
+  Barrier c = obstacle_barrier(pose, coming, kParams.lookahead, 0.0);
+  c.margin = Barrier::Margin::closing;
+  EXPECT_NEAR(closing_margin(c, {1.0, 0.0}, kParams), 1.5 * 1.5 / 6.0, 1e-12);  // the old fixed buffer's value
+  EXPECT_NEAR(closing_margin(c, {-0.5, 0.0}, kParams), 0.0, 1e-12);             // receding at its speed
+
+  ObstacleSet set;
+  set.push(ahead);
+  const FilterOutput f = safety_filter(pose, {0.35, 0.0}, {0.35, 0.0}, set, {}, kParams, 0.01);
+  EXPECT_FALSE(f.backup);
+  EXPECT_EQ(f.active, 0u);
+  EXPECT_EQ(f.command.u, 0.35);
+  EXPECT_NEAR(f.min_barrier, b.h, 1e-12);
+}
+
 }  // namespace
 }  // namespace trellis::laws

@@ -50,7 +50,7 @@ TEST(FilterBlock, PassesTheLawsCommandThroughAndCarriesItsPreviousCommand) {
   laws::VelocityCommand previous;
   b.set_input("obstacles", obstacles);
   int active_ticks = 0;
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < 600; ++k) {  // 6 s: the robot reaches both obstacles
     const laws::VelocityCommand desired{1.0, 0.3 * std::sin(0.05 * k)};
     const laws::FilterOutput law = laws::safety_filter(pose, desired, previous, set, rows, {}, 0.01);
     b.set_input("pose", {pose.x, pose.y, pose.psi});

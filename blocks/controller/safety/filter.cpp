@@ -46,7 +46,9 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
   out.planes.count = 0;
   out.min_barrier = kInf;
   const auto add = [&](const Barrier& b) {
-    out.min_barrier = std::min(out.min_barrier, b.braking ? b.h - braking_margin(previous, b.lever, p) : b.h);
+    const double margin = b.margin == Barrier::Margin::closing ? closing_margin(b, previous, p)
+                                                                : braking_margin(previous, b.lever, p);
+    out.min_barrier = std::min(out.min_barrier, b.h - margin);
     out.planes.push(barrier_constraint(b, previous, p, period));
   };
   const auto moving = [](const Obstacle& o) { return o.vx != 0.0 || o.vy != 0.0; };
@@ -66,8 +68,8 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
   for (std::size_t i = 0; i < obstacles.count; ++i) {
     const Obstacle& o = obstacles.items[i];
     if (!moving(o)) continue;
-    Barrier b = obstacle_barrier(pose, o, p.lookahead, p.obstacle_margin + moving_obstacle_buffer(o, p));
-    b.braking = false;
+    Barrier b = obstacle_barrier(pose, o, p.lookahead, p.obstacle_margin);
+    b.margin = Barrier::Margin::closing;
     add(b);
   }
 }

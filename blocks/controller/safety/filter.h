@@ -44,7 +44,7 @@ BoxQp reachable_box(const VelocityCommand& desired, const VelocityCommand& previ
 VelocityCommand brake(const VelocityCommand& previous, const FilterParams& p, double period);
 
 // The half-planes of every obstacle and row at this pose and previous command. An obstacle with a non-zero
-// velocity is a moving one, with the radius grown by moving_obstacle_buffer.
+// velocity is a moving one, with the closing margin (closing_margin) instead of the braking margin.
 void filter_constraints(const Pose2& pose, const VelocityCommand& previous, const ObstacleSet& obstacles,
                         std::span<const RowSegment> rows, const FilterParams& p, double period,
                         FilterConstraints& out);

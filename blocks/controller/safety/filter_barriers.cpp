@@ -106,9 +106,10 @@ Barrier endpoint_barrier(const Pose2& pose, double ex, double ey, double length,
   return b;
 }
 
-double moving_obstacle_buffer(const Obstacle& o, const FilterParams& p) {
-  const double v = std::hypot(o.vx, o.vy);
-  return (p.max_u + v) * (p.max_u + v) / (2.0 * p.max_du);
+double closing_margin(const Barrier& b, const VelocityCommand& w, const FilterParams& p) {
+  const double closing = std::max(0.0, -(b.a * w.u + b.b * w.r + b.c));
+  const double turn = std::acos(std::min(1.0, std::abs(b.a))) / p.max_r;
+  return closing * closing / (2.0 * p.max_du) + std::max(0.0, -b.c) * turn;
 }
 
 double braking_margin(const VelocityCommand& w, double lever, const FilterParams& p) {
@@ -117,13 +118,25 @@ double braking_margin(const VelocityCommand& w, double lever, const FilterParams
 
 HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period) {
   const double T = period;
-  // While a point moves at most (max_u + max_r lever) T in one tick, the second-order bounds below use the bend
-  // lever at the tick's start grown by that motion.
-  const double u_top = p.max_u + p.disturbance_u, r_top = p.max_r + p.disturbance_r;  // the plant's speeds
+  // The plant's speeds over the tick: the next command lies in the reachable box (|u'| <= min(max_u, |u0| +
+  // max_du T), likewise r'), plus the disturbance. While a point moves at most (u_top + r_top lever) T in one
+  // tick, the second-order bounds below use the bend lever at the tick's start grown by that motion.
+  // (a previous command beyond the limit is brought back by at most one step: |u'| >= |u0| - max_du T).
+  const double u_top = std::max(std::min(p.max_u, std::abs(w.u) + p.max_du * T), std::abs(w.u) - p.max_du * T) +
+                       p.disturbance_u;
+  const double r_top = std::max(std::min(p.max_r, std::abs(w.r) + p.max_dr * T), std::abs(w.r) - p.max_dr * T) +
+                       p.disturbance_r;
   const double bend = b.bend + (u_top + r_top * b.lever) * T;
   const double delta = (u_top * r_top + bend * r_top * r_top) * T * T / 2.0;
   const double pushed = T * (std::abs(b.a) * p.disturbance_u + std::abs(b.b) * p.disturbance_r);
-  if (!b.braking) return {T * b.a, T * b.b, -p.gamma * T * b.h - T * b.c + delta + pushed};
+  if (b.margin == Barrier::Margin::closing) {
+    const double k = std::max(0.0, -(b.a * w.u + b.b * w.r + b.c)) / p.max_du;
+    const double swing = (std::abs(b.a) * p.max_du + std::abs(b.b) * p.max_dr) * T;
+    const double E = swing * swing / (2.0 * p.max_du);
+    const double H = b.h - closing_margin(b, w, p);
+    return {(T + k) * b.a, (T + k) * b.b,
+            -p.gamma * T * H - T * b.c + k * (b.a * w.u + b.b * w.r) + delta + E + pushed};
+  }
   const double E = (p.max_du + b.lever * p.max_dr) * T * T / 2.0;
   const double H = b.h - braking_margin(w, b.lever, p);
   return {T * b.a - w.u / p.max_du, T * b.b - b.lever * w.r / p.max_dr,

@@ -46,21 +46,28 @@ struct Barrier {
   double c = 0.0;   // [m/s]
   double lever = 0.0;
   double bend = 0.0;
-  bool braking = true;  // H = h - M(w); false: H = h (a moving obstacle: its buffer is fixed, see below)
+  // H = h - M(w): braking, M = braking_margin (static obstacles, rows); closing, M = closing_margin (a moving
+  // obstacle, see below).
+  enum class Margin { braking, closing } margin = Margin::braking;
 };
 
 // The look-ahead point p = (x + l cos psi, y + l sin psi) against a (moving) obstacle's safe circle, inflated by l
 // so that h >= 0 keeps the centre out of it (|centre - o| >= |p - o| - l):
 //   h = |p - o| - (r_safe + l),  n = (p - o) / |p - o|,  p_dot = u e + l r e_perp  (e = (cos, sin), e_perp = (-sin,
 //   cos)), o_dot = v:  h_dot = n . (p_dot - v) = (n . e) u + l (n . e_perp) r - n . v.
-// `buffer` [m] is added to the radius (moving_obstacle_buffer for a moving one, 0 for a static one).
+// `buffer` [m] is added to the radius (the obstacle margin).
 Barrier obstacle_barrier(const Pose2& pose, const Obstacle& o, double lookahead, double buffer);
 
-// The extra radius of an obstacle moving at speed v. Against it the robot must not only stop but recede at v, and
-// a margin that grows with the robot's own speed (the braking margin) would forbid receding fast, so a moving
-// obstacle's barrier has none (Barrier::braking = false) and this fixed buffer instead: head-on at max_u, from
-// max_u to -v at max_du the closing speed max_u + v falls linearly to 0, closing (max_u + v)^2 / (2 max_du).
-double moving_obstacle_buffer(const Obstacle& o, const FilterParams& p);
+// The margin of a moving obstacle's barrier: the distance the look-ahead point still closes on it while the
+// closing speed s = -h_dot(w) = n . v - a u - b r is brought to 0 at max_du, M = max(0, s)^2 / (2 max_du).
+// Against an obstacle that keeps coming the robot must not only stop but recede at the obstacle's approaching
+// speed, and braking_margin, which grows with the robot's own speed, would forbid receding fast; this one is 0
+// while the robot recedes, and for a follower that keeps the obstacle's pace (an obstacle moving away, or across
+// the robot's path, costs nothing), and grows with the speed at which the two actually close. Plus what an
+// approaching obstacle closes while the robot turns to face away from it (reversing recedes only along e):
+// max(0, n . v) acos(|a|) / max_r. Its first term enters the constraint with its gradient; the second, like the
+// change of n and v over a tick, does not (docs/safety.md: the moving-obstacle claim is not proven).
+double closing_margin(const Barrier& b, const VelocityCommand& w, const FilterParams& p);
 
 // One corner of the footprint (body offset (sx, sy)) against a row: h = dist(corner, segment) - margin. The
 // corner k = centre + R(psi) s moves with k_dot = u e + r J R s (J: +90 deg), and with n the unit vector from the
@@ -80,13 +87,18 @@ double braking_margin(const VelocityCommand& w, double lever, const FilterParams
 
 // The linear constraint on the next command w' (held for one period T) that keeps H = h - M(w) from shrinking
 // faster than (1 - gamma T) per tick, from the current command w = (u0, r0):
-//   h' >= h + T (a u' + b r' + c) - delta,            delta = (max_u max_r + bend max_r^2) T^2 / 2
+//   h' >= h + T (a u' + b r' + c) - delta,  delta = (u_top r_top + bend r_top^2) T^2 / 2, u_top, r_top the
+//                                                   largest |u'|, |r'| in the reachable box
 //   M(w') <= M(w) + grad M(w) . (w' - w) + E,         E = (max_du + lever max_dr) T^2 / 2
 //   h' - M(w') >= (1 - gamma T) (h - M(w))
 // <=  (T a - u0 / max_du) u' + (T b - lever r0 / max_dr) r'
 //       >= -gamma T (h - M(w)) - T c - u0^2 / max_du - lever r0^2 / max_dr + delta + E.
 // With a bounded disturbance on the plant's velocities (x' = (u + d_u) cos psi, psi' = r + d_r), h_dot is lower by
 // at most |a| D_u + |b| D_r: the bound grows by T (|a| D_u + |b| D_r), and delta uses the disturbed speeds.
+// With the closing margin instead (a moving obstacle), the same steps with M = closing_margin: its gradient is
+// -k (a, b), k = max(0, s(w)) / max_du (of its first term), and its curvature bound
+// E = (|a| max_du + |b| max_dr)^2 T^2 / (2 max_du):
+//   (T + k) (a u' + b r') >= -gamma T (h - M(w)) - T c + k (a u0 + b r0) + delta + E.
 HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period);
 
 }  // namespace trellis::laws

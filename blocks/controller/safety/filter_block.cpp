@@ -117,10 +117,10 @@ BlockType filter_type() {
           "under the actuator limits (docs/safety.md).",
           "Minimises weight_u (u - u_d)^2 + weight_r (r - r_d)^2 over the commands reachable in one period (|u| <= "
           "max_u, |r| <= max_r, |du| <= max_du T, |dr| <= max_dr T) subject to one linear barrier constraint per "
-          "obstacle (the point `lookahead` ahead of the centre against the safe circle grown by lookahead; a "
-          "moving obstacle by its velocity and a fixed buffer) and six per tree row (the length x width "
-          "footprint's corners against the segment, its ends against the footprint), each with a braking margin "
-          "u^2/(2 max_du) + lever r^2/(2 max_dr). Solved exactly (incremental 2-variable QP, no allocation). When "
+          "obstacle (the point `lookahead` ahead of the centre against the safe circle grown by lookahead) and six "
+          "per tree row (the length x width footprint's corners against the segment, its ends against the "
+          "footprint), each with a braking margin u^2/(2 max_du) + lever r^2/(2 max_dr); a moving obstacle by its "
+          "velocity, with the stopping distance of the closing speed as its margin instead. Solved exactly (incremental 2-variable QP, no allocation). When "
           "no command meets every constraint: the least relaxation of the moving obstacles' constraints, or the "
           "brake at the largest rates. Needs a periodic sample time (T); obstacles: 5 numbers per slot, slots "
           "with r_safe <= 0 or a non-finite field ignored; a non-finite pose or command brakes.",
