@@ -53,8 +53,9 @@ blocks:
         # back onto the aisle).
         - {do: pass, when: near, obstacle: Obs2, within: 3.0, side: right, margin: 0.3, speed: 0.3}
         - {do: shortcut, x: -1.2, y: -3.8, side: left, margin: 1.0, speed: 0.3, heading: 0}
-        # At t = 100 s hold the stick at rest for 15 s: the robot stops (Fig. 17).
-        - {do: stop, when: time, at: 100, duration: 15}
+        # At t = 100 s hold the stick at rest for 15 s: the robot stops (Fig. 17). The stop is ordered for 100 s and
+        # obeyed then even if the Obs2 manoeuvre is still under way (interrupts: the manoeuvre resumes after it).
+        - {do: stop, when: time, at: 100, duration: 15, interrupts: true}
   obstacles:                       # slots 0-2: Obs1, Obs2, Obs3 (the scene's cones); 3: the moving obstacle
     type: world.obstacles
     params:

@@ -77,13 +77,15 @@ TEST(RobustExperiments, Exp2aKeepsItsClaimsOverDelaysGainsObstaclePlacesAndSeeds
   expect_every_run_keeps_the_claims("robust_exp2a", 24);
 }
 
-// Exp 8 keeps its avoidance sides, the stop (the stop intent runs its 15 s and the robot is still from 3 s into
-// it) and the finish; its clearance and tree-row claims do not hold yet under these variations (the CBF alone at
-// the moving obstacle and Obs1: docs/robustness-exp8.md), so they are measured by the campaign, not asserted here.
+// Exp 8 keeps its avoidance sides, no tree-row crossing, the stop (ordered for 100 s and obeyed then, mid-manoeuvre
+// if need be: the intent runs its 15 s and the robot is still from 3 s into it) and the finish; its clearance claim
+// does not hold yet under these variations (the CBF alone at the moving obstacle: docs/robustness-exp8.md), so it is
+// measured by the campaign, not asserted here.
 TEST(RobustExperiments, Exp8KeepsItsSidesTheStopAndTheFinishOverDelaysGainsObstaclePlacesAndSeeds) {
   expect_every_run_keeps("robust_exp8", 3, 30,  // 3 per reaction delay of the grid 0.1-1.0 s
-                         {"moving_side == -1", "obs1_side == -1", "obs3_side == -1", "obs2_side == 1", "stop_s > 14.9",
-                          "max_speed_stop < 0.1", "finished_s > 0"});
+                         {"moving_side == -1", "obs1_side == -1", "obs3_side == -1", "obs2_side == 1",
+                          "row_crossings == 0", "stop_started_at < 100.05", "stop_s > 14.9", "max_speed_stop < 0.1",
+                          "finished_s > 0"});
 }
 
 }  // namespace

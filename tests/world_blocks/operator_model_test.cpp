@@ -113,6 +113,9 @@ TEST(OperatorModel, RefusesBadParametersNamingTheFieldAndItsRange) {
   EXPECT_NE(refusal("{intents: [{when: time}]}").find("intents[0].do' is required in every row"), std::string::npos);
   EXPECT_NE(refusal("{intents: [{do: stop, duration: 1, when: region, x_min: 1, x_max: 0}]}").find("x_min < x_max"),
             std::string::npos);
+  EXPECT_NE(refusal("{intents: [{do: stop, duration: 1, interrupts: true}]}")
+                .find("intents[0].interrupts: an interrupting intent needs its own start condition"),
+            std::string::npos);
 }
 
 // The stick drives the robot alone: u = 1.5 u_joy, r = 2 r_joy; a released stick returns to the cruise target
@@ -197,6 +200,34 @@ TEST(OperatorModelGraphs, StopsAtATimeForTheDurationThenReleases) {
     if (s.t > 7.0 + 0.25 + 0.6) EXPECT_GT(1.5 * s.u_joy, 0.45) << s.t;  // released: cruising again
     if (s.t < 3.0 + 0.25) EXPECT_EQ(s.grip_pitch, 0.0) << s.t;          // nothing before the delay
   }
+}
+
+// A stop ordered for t = 3 s while a 10 s follow runs: marked `interrupts` it starts at 3 s, holds the robot, and
+// the follow is resumed (restarted) after it; unmarked, it waits until the follow is done at 10 s.
+TEST(OperatorModelGraphs, AnInterruptingStopStartsOnTimeMidIntentAndTheIntentResumes) {
+  const std::string follow = "{do: follow, y: 0, heading: 0, speed: 0.5, duration: 10}";
+  const auto trace = run(stick_world("[" + follow + ", {do: stop, when: time, at: 3, duration: 2, interrupts: true}]", 20));
+  const Sample* stop_start = nullptr;
+  const Sample* resumed = nullptr;
+  for (const Sample& s : trace) {
+    if (!stop_start && s.index == 1 && s.active == 1) stop_start = &s;
+    if (stop_start && !resumed && s.index == 0 && s.active == 1) resumed = &s;
+    if (s.t > 3.0 + 0.25 + 0.6 && s.t < 5.0) EXPECT_LT(std::abs(1.5 * s.u_joy), 0.05) << s.t;  // held at rest
+  }
+  ASSERT_NE(stop_start, nullptr);
+  EXPECT_NEAR(stop_start->t, 3.0, 0.02);  // on time, mid-follow (the intent output lags one sample)
+  ASSERT_NE(resumed, nullptr);
+  EXPECT_NEAR(resumed->t, 5.0, 0.02);     // the follow again once the stop is done
+  for (const Sample& s : trace) {
+    if (s.t > 5.0 + 0.25 + 1.0 && s.t < 15.0) EXPECT_NEAR(1.5 * s.u_joy, 0.5, 0.05) << s.t;  // following again
+    if (s.t > 15.1) EXPECT_EQ(s.index, 2) << s.t;  // the restarted follow done at 15 s, the stop not run again
+  }
+  const auto waiting = run(stick_world("[" + follow + ", {do: stop, when: time, at: 3, duration: 2}]", 14));
+  for (const Sample& s : waiting)
+    if (s.index == 1 && s.active == 1) {
+      EXPECT_GE(s.t, 10.0 - 0.02);  // without `interrupts` the stop waits for the follow
+      break;
+    }
 }
 
 TEST(OperatorModelGraphs, RegionStartsTheStopWhereTheRobotEntersIt) {

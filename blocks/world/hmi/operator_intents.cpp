@@ -67,7 +67,11 @@ ParamSpec intents_param() {
                    "follow: a point of the line; shortcut: the corner (row end, gap) turned round; goto: the aim"),
        param::real("y", 0.0, "m", "follow: a point of the line (an aisle's centre); shortcut: the corner; goto: the aim"),
        param::real("heading", 0.0, "rad", "follow: the line's direction; shortcut: the new aisle's direction")
-           .in(Interval::closed(-4, 4))},
+           .in(Interval::closed(-4, 4)),
+       param::choice("interrupts", "false", {"false", "true"},
+                     "true: starts on its condition (time, region, near) even while an earlier intent runs or "
+                     "waits (a stop ordered at a time is obeyed mid-manoeuvre); the intent it interrupts is "
+                     "resumed, restarted, when it is done")},
       "the operator's intents, executed in order");
 }
 
@@ -90,6 +94,9 @@ std::vector<Intent> read_intents(const TableRows& rows, const OperatorParams& op
     n.duration = rows.number(i, "duration");
     n.point = {rows.number(i, "x"), rows.number(i, "y")};
     n.heading = rows.number(i, "heading");
+    n.interrupts = rows.text(i, "interrupts") == "true";
+    if (n.interrupts && n.start == StartKind::after)
+      refuse(i, "interrupts", "an interrupting intent needs its own start condition (when: time, region or near)");
     if (n.start == StartKind::region && !(n.x_min < n.x_max && n.y_min < n.y_max))
       refuse(i, "x_min", "a region needs x_min < x_max and y_min < y_max");
     const bool names_obstacle = n.kind == IntentKind::pass || n.start == StartKind::near;

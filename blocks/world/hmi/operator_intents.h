@@ -29,6 +29,8 @@ struct Intent {
   double duration = 0.0;                             // follow, stop, slow, goto, release [s]
   Point2 point;                                      // follow: on the line; shortcut: the corner; goto: the aim
   double heading = 0.0;                              // follow: the line's direction; shortcut: the new aisle's [rad]
+  bool interrupts = false;                           // starts on its condition even while an earlier intent
+                                                     // runs or waits, which is resumed when this one is done
 };
 
 // The declaration of the block's `intents` table: one field each, with unit, range or choices.

@@ -19,8 +19,10 @@ namespace trellis {
 namespace {
 
 // Discrete state: [intent index, active (0/1), start time of the active intent, samples taken, the hand
-// (grip_pitch, pitch, grip_roll, roll)], then the delay line of the hand meant, 4 per sample.
-constexpr int kIndex = 0, kActive = 1, kStarted = 2, kSamples = 3, kHand = 4, kDelayLine = 8;
+// (grip_pitch, pitch, grip_roll, roll), the interrupted intent's index + 1 (0: none) and whether it was active],
+// then one done flag per intent, then the delay line of the hand meant, 4 per sample.
+constexpr int kIndex = 0, kActive = 1, kStarted = 2, kSamples = 3, kHand = 4, kResume = 8, kResumeActive = 9,
+              kDone = 10;
 
 // Samples in `seconds` at `rate`; refused unless whole, so that the delay is what the parameter says.
 int whole_samples(double seconds, std::int64_t rate) {
@@ -75,7 +77,8 @@ class OperatorModelBlock final : public Block {
     hand_ = d.output("hand", 4, "[grip_pitch, pitch, grip_roll, roll] for hmi.stick, as hmi.scripted_operator's");
     intent_ = d.output("intent", 2, "[intent index (the next one while waiting; the count when all are done), "
                                     "active 0/1], undelayed");
-    d.discrete_states(kDelayLine + 4 * delay_samples_);
+    delay_line_ = kDone + static_cast<int>(intents_.size());
+    d.discrete_states(delay_line_ + 4 * delay_samples_);
     d.sample_time(SampleTime::periodic(Rational::make(1, rate_)), /*user_may_override=*/false);
   }
 
@@ -108,7 +111,7 @@ class OperatorModelBlock final : public Block {
     }
     laws::HandCommand acting = meant;
     if (delay_samples_ > 0) {
-      const int slot = kDelayLine + 4 * static_cast<int>(n % static_cast<std::uint64_t>(delay_samples_));
+      const int slot = delay_line_ + 4 * static_cast<int>(n % static_cast<std::uint64_t>(delay_samples_));
       acting = {x[slot], x[slot + 1], x[slot + 2], x[slot + 3]};
       x[slot] = meant.grip_pitch, x[slot + 1] = meant.pitch, x[slot + 2] = meant.grip_roll, x[slot + 3] = meant.roll;
     }
@@ -131,11 +134,17 @@ class OperatorModelBlock final : public Block {
   }
 
   // Starts the waiting intent when its condition holds and ends the active one when it is done; an intent that
-  // is done at once lets the next one start in the same sample (each intent at most once, so this ends).
+  // is done at once lets the next one start in the same sample. Each intent runs at most once (its done flag), so
+  // this ends.
   void advance_intents(double t, const laws::Pose2& pose, Eigen::Map<Eigen::VectorXd>& x) const {
-    for (std::size_t guard = 0; guard <= intents_.size(); ++guard) {
+    interrupt_if_called(t, pose, x);
+    for (std::size_t guard = 0; guard <= 2 * intents_.size(); ++guard) {
       const auto index = static_cast<std::size_t>(x[kIndex]);
       if (index >= intents_.size()) return;
+      if (x[kDone + static_cast<int>(index)] > 0.0) {  // an interrupting intent that already ran
+        x[kIndex] += 1.0;
+        continue;
+      }
       const laws::Seen s = seen(index, t, pose);
       if (x[kActive] == 0.0) {
         if (!laws::intent_starts(intents_[index], s)) return;
@@ -143,8 +152,33 @@ class OperatorModelBlock final : public Block {
         x[kStarted] = t;
       }
       if (!laws::intent_done(intents_[index], s, x[kStarted])) return;
+      x[kDone + static_cast<int>(index)] = 1.0;
+      if (x[kResume] > 0.0) {  // back to the interrupted intent, restarted
+        x[kIndex] = x[kResume] - 1.0;
+        x[kActive] = x[kResumeActive];
+        x[kStarted] = t;
+        x[kResume] = 0.0;
+        continue;
+      }
       x[kIndex] += 1.0;
       x[kActive] = 0.0;
+    }
+  }
+
+  // A later intent marked `interrupts` whose condition holds takes over at once (one interruption at a time): the
+  // current intent, running or waiting, is put aside to be resumed when the interrupting one is done.
+  void interrupt_if_called(double t, const laws::Pose2& pose, Eigen::Map<Eigen::VectorXd>& x) const {
+    const auto index = static_cast<std::size_t>(x[kIndex]);
+    if (x[kResume] > 0.0 || index >= intents_.size()) return;
+    for (std::size_t j = index + 1; j < intents_.size(); ++j) {
+      if (!intents_[j].interrupts || x[kDone + static_cast<int>(j)] > 0.0) continue;
+      if (!laws::intent_starts(intents_[j], seen(j, t, pose))) continue;
+      x[kResume] = static_cast<double>(index) + 1.0;
+      x[kResumeActive] = x[kActive];
+      x[kIndex] = static_cast<double>(j);
+      x[kActive] = 1.0;
+      x[kStarted] = t;
+      return;
     }
   }
 
@@ -166,6 +200,7 @@ class OperatorModelBlock final : public Block {
   std::vector<laws::Intent> intents_;
   std::vector<int> slots_;
   int delay_samples_ = 0;
+  int delay_line_ = kDone;  // first slot of the delay line: after the done flags
   double period_ = 0.0, gain_ = 0.0;
   InputPort pose_, obstacles_, stick_;
   OutputPort hand_, intent_;
@@ -179,7 +214,8 @@ BlockType operator_model_type() {
   return {"hmi.operator_model",
           "An operator who reacts to what they see and holds intents through the side stick (simulation only).",
           "Intents run in order, each starting on its condition once the previous one is done (when: after, time, "
-          "region, near) and ending when it is done: follow a line at a speed for a duration (pursuit of a point "
+          "region, near) and ending when it is done; one marked `interrupts` starts on its condition even while an "
+          "earlier one runs, which is resumed after it: follow a line at a speed for a duration (pursuit of a point "
           "look_ahead along it); pass a named obstacle on a side with a margin beyond its safe circle (aim along the "
           "tangent to that circle, done once the obstacle is abeam); stop (both axes held at rest) or slow (pitch "
           "held) for a duration; shortcut round a corner (x, y) at radius margin on a side until the robot heads "
