@@ -24,6 +24,21 @@ int main() {
   for (int i = 0; i < 8; ++i) start.push_back({rng.uniform(2, 23), -2.7 * rng.integer(0, 3) + rng.uniform(-0.3, 0.3), 0, 0, 0.6});
   start.push_back({5, 0, 0.35, 0, 0.6});
   start.push_back({20, -5.4, -0.3, 0, 0.6});
+  // The operator's command at time t: the obstacles moved to t (into `set`), full yaw towards the nearest one.
+  auto aim_at_nearest = [&start](const Pose2& pose, double t, double speed, ObstacleSet& set) {
+    set.count = 0;
+    double best = 1e9, heading = 0.0;
+    for (const Obstacle& o : start) {
+      Obstacle m = o;
+      m.x += o.vx * t;
+      m.y += o.vy * t;
+      set.push(m);
+      const double d = std::hypot(m.x - pose.x, m.y - pose.y);
+      if (d < best) best = d, heading = std::atan2(m.y - pose.y, m.x - pose.x);
+    }
+    const double err = std::atan2(std::sin(heading - pose.psi), std::cos(heading - pose.psi));
+    return VelocityCommand{speed, std::clamp(4.0 * err, -2.0, 2.0)};
+  };
   constexpr int kBatches = 20, kTicks = 20000;
   std::vector<double> per_tick;
   long backups = 0, active = 0;
@@ -36,18 +51,7 @@ int main() {
     for (int k = 0; k < kTicks; ++k) {
       const double t = (k % 3000) * T;  // each obstacle's time, restarted every 30 s
       if (k % 3000 == 0) pose = {1.0, -2.7 * (b % 4), 0.0}, previous = {};
-      set.count = 0;
-      double best = 1e9, heading = 0.0;
-      for (const Obstacle& o : start) {
-        Obstacle m = o;
-        m.x += o.vx * t;
-        m.y += o.vy * t;
-        set.push(m);
-        const double d = std::hypot(m.x - pose.x, m.y - pose.y);
-        if (d < best) best = d, heading = std::atan2(m.y - pose.y, m.x - pose.x);
-      }
-      const double err = std::atan2(std::sin(heading - pose.psi), std::cos(heading - pose.psi));
-      const VelocityCommand desired{1.0, std::clamp(4.0 * err, -2.0, 2.0)};
+      const VelocityCommand desired = aim_at_nearest(pose, t, 1.0, set);
       const FilterOutput f = safety_filter(pose, desired, previous, set, rows, p, T);
       backups += f.backup;
       active += f.active > 0;
@@ -67,18 +71,7 @@ int main() {
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kTicks; ++k) {
       const double t = (k % 3000) * T;
-      set.count = 0;
-      double best = 1e9, heading = 0.0;
-      for (const Obstacle& o : start) {
-        Obstacle m = o;
-        m.x += o.vx * t;
-        m.y += o.vy * t;
-        set.push(m);
-        const double d = std::hypot(m.x - pose.x, m.y - pose.y);
-        if (d < best) best = d, heading = std::atan2(m.y - pose.y, m.x - pose.x);
-      }
-      const double err = std::atan2(std::sin(heading - pose.psi), std::cos(heading - pose.psi));
-      const VelocityCommand desired{0.3, std::clamp(4.0 * err, -2.0, 2.0)};
+      const VelocityCommand desired = aim_at_nearest(pose, t, 0.3, set);
       sink += desired.r;
       pose = testing::unicycle_arc(pose, desired, T);
       if (std::abs(pose.x) > 30) pose = {1.0, 0.0, 0.0};

@@ -4,54 +4,59 @@
 
 namespace trellis::nmpc {
 
+namespace {
+
+// The weighted sums of Simpson's rule over one interval's 2 n_sub + 1 headings th_i = psi + i a (weights 1, 4, 2,
+// ..., 4, 1), of cos th_i and sin th_i times 1, i and i^2: the RK4 step of the unicycle (0th), its input Jacobian
+// (1st) and its curvature (2nd). The angles by rotation: two sincos calls per interval.
+struct HeadingSums {
+  double c0 = 0.0, s0 = 0.0;  // sum w_i (cos, sin) th_i
+  double c1 = 0.0, s1 = 0.0;  // sum w_i i (cos, sin) th_i
+  double c2 = 0.0, s2 = 0.0;  // sum w_i i^2 (cos, sin) th_i
+};
+
+HeadingSums heading_sums(double psi, double a, int last) {
+  const double ca = std::cos(a), sa = std::sin(a);
+  double c = std::cos(psi), s = std::sin(psi);
+  HeadingSums sum;
+  sum.c0 = c, sum.s0 = s;  // i = 0, weight 1
+  for (int i = 1; i <= last; ++i) {
+    const double cn = c * ca - s * sa;
+    s = s * ca + c * sa;
+    c = cn;
+    const double w = (i == last) ? 1.0 : ((i & 1) ? 4.0 : 2.0);
+    sum.c0 += w * c;
+    sum.s0 += w * s;
+    sum.c1 += w * i * c;
+    sum.s1 += w * i * s;
+    sum.c2 += w * i * i * c;
+    sum.s2 += w * i * i * s;
+  }
+  return sum;
+}
+
+}  // namespace
+
 UnicycleRk4::UnicycleRk4(double sample_time, int substeps)
     : ts_(sample_time), nsub_(substeps), h_(sample_time / substeps) {}
 
 Eigen::Vector3d UnicycleRk4::step(const Eigen::Vector3d& x, const Eigen::Vector2d& u) const {
-  // Angles psi + i a, a = h r / 2, by rotation: two sincos calls per interval.
-  const double a = 0.5 * h_ * u(1);
-  const double ca = std::cos(a), sa = std::sin(a);
-  double c = std::cos(x(2)), s = std::sin(x(2));
-  double sum_c = c, sum_s = s;  // i = 0, weight 1
-  const int last = 2 * nsub_;
-  for (int i = 1; i <= last; ++i) {
-    const double cn = c * ca - s * sa;
-    s = s * ca + c * sa;
-    c = cn;
-    const double w = (i == last) ? 1.0 : ((i & 1) ? 4.0 : 2.0);
-    sum_c += w * c;
-    sum_s += w * s;
-  }
+  const HeadingSums sum = heading_sums(x(2), 0.5 * h_ * u(1), 2 * nsub_);
   const double k = h_ / 6.0;
-  return {x(0) + k * u(0) * sum_c, x(1) + k * u(0) * sum_s, x(2) + ts_ * u(1)};
+  return {x(0) + k * u(0) * sum.c0, x(1) + k * u(0) * sum.s0, x(2) + ts_ * u(1)};
 }
 
 Eigen::Vector3d UnicycleRk4::step(const Eigen::Vector3d& x, const Eigen::Vector2d& u,
                                   IntervalJacobians& jac) const {
-  const double a = 0.5 * h_ * u(1);
-  const double ca = std::cos(a), sa = std::sin(a);
-  double c = std::cos(x(2)), s = std::sin(x(2));
-  double sum_c = c, sum_s = s;  // sum w_i cos, sum w_i sin
-  double sum_ic = 0.0, sum_is = 0.0;  // sum w_i i cos, sum w_i i sin
-  const int last = 2 * nsub_;
-  for (int i = 1; i <= last; ++i) {
-    const double cn = c * ca - s * sa;
-    s = s * ca + c * sa;
-    c = cn;
-    const double w = (i == last) ? 1.0 : ((i & 1) ? 4.0 : 2.0);
-    sum_c += w * c;
-    sum_s += w * s;
-    sum_ic += w * i * c;
-    sum_is += w * i * s;
-  }
+  const HeadingSums sum = heading_sums(x(2), 0.5 * h_ * u(1), 2 * nsub_);
   const double k = h_ / 6.0;
   const double ku = k * u(0);
   // d/dpsi of cos(psi + i a) = -sin(...); d/dr = -sin(...) * i h / 2.
-  jac.dp_dpsi << -ku * sum_s, ku * sum_c;
-  jac.B << k * sum_c, -ku * 0.5 * h_ * sum_is,  //
-      k * sum_s, ku * 0.5 * h_ * sum_ic,         //
+  jac.dp_dpsi << -ku * sum.s0, ku * sum.c0;
+  jac.B << k * sum.c0, -ku * 0.5 * h_ * sum.s1,  //
+      k * sum.s0, ku * 0.5 * h_ * sum.c1,         //
       0.0, ts_;
-  return {x(0) + ku * sum_c, x(1) + ku * sum_s, x(2) + ts_ * u(1)};
+  return {x(0) + ku * sum.c0, x(1) + ku * sum.s0, x(2) + ts_ * u(1)};
 }
 
 Eigen::Matrix3d UnicycleRk4::position_curvature(double psi, const Eigen::Vector2d& u,
@@ -60,22 +65,8 @@ Eigen::Matrix3d UnicycleRk4::position_curvature(double psi, const Eigen::Vector2
   // (...), x+ = x + k u A_c, y+ = y + k u A_s (k = h/6); d th_i/d psi = 1 and d th_i/d r = i b give, e.g.,
   // d^2 x+/d psi d r = -k u b B_c and d^2 x+/d r^2 = -k u b^2 C_c. Contracted with lambda = (l_x, l_y):
   const double b = 0.5 * h_;
-  const double ca = std::cos(b * u(1)), sa = std::sin(b * u(1));
-  double c = std::cos(psi), s = std::sin(psi);
-  double ac = c, as = s, bc = 0.0, bs = 0.0, cc = 0.0, cs = 0.0;
-  const int last = 2 * nsub_;
-  for (int i = 1; i <= last; ++i) {
-    const double cn = c * ca - s * sa;
-    s = s * ca + c * sa;
-    c = cn;
-    const double w = (i == last) ? 1.0 : ((i & 1) ? 4.0 : 2.0);
-    ac += w * c;
-    as += w * s;
-    bc += w * i * c;
-    bs += w * i * s;
-    cc += w * i * i * c;
-    cs += w * i * i * s;
-  }
+  const HeadingSums sum = heading_sums(psi, b * u(1), 2 * nsub_);
+  const double ac = sum.c0, as = sum.s0, bc = sum.c1, bs = sum.s1, cc = sum.c2, cs = sum.s2;
   const double k = h_ / 6.0, lx = lambda(0), ly = lambda(1);
   const double pp = -k * u(0) * (lx * ac + ly * as);
   const double pu = k * (-lx * as + ly * ac);
