@@ -8,13 +8,15 @@ namespace {
 
 // The weighted sums of Simpson's rule over one interval's 2 n_sub + 1 headings th_i = psi + i a (weights 1, 4, 2,
 // ..., 4, 1), of cos th_i and sin th_i times 1, i and i^2: the RK4 step of the unicycle (0th), its input Jacobian
-// (1st) and its curvature (2nd). The angles by rotation: two sincos calls per interval.
+// (1st) and its curvature (2nd), up to the moment asked for (the plain step, in every rollout of the line search,
+// needs the 0th only). The angles by rotation: two sincos calls per interval.
 struct HeadingSums {
   double c0 = 0.0, s0 = 0.0;  // sum w_i (cos, sin) th_i
   double c1 = 0.0, s1 = 0.0;  // sum w_i i (cos, sin) th_i
   double c2 = 0.0, s2 = 0.0;  // sum w_i i^2 (cos, sin) th_i
 };
 
+template <int kMoments>
 HeadingSums heading_sums(double psi, double a, int last) {
   const double ca = std::cos(a), sa = std::sin(a);
   double c = std::cos(psi), s = std::sin(psi);
@@ -27,10 +29,14 @@ HeadingSums heading_sums(double psi, double a, int last) {
     const double w = (i == last) ? 1.0 : ((i & 1) ? 4.0 : 2.0);
     sum.c0 += w * c;
     sum.s0 += w * s;
-    sum.c1 += w * i * c;
-    sum.s1 += w * i * s;
-    sum.c2 += w * i * i * c;
-    sum.s2 += w * i * i * s;
+    if constexpr (kMoments >= 1) {
+      sum.c1 += w * i * c;
+      sum.s1 += w * i * s;
+    }
+    if constexpr (kMoments >= 2) {
+      sum.c2 += w * i * i * c;
+      sum.s2 += w * i * i * s;
+    }
   }
   return sum;
 }
@@ -41,14 +47,14 @@ UnicycleRk4::UnicycleRk4(double sample_time, int substeps)
     : ts_(sample_time), nsub_(substeps), h_(sample_time / substeps) {}
 
 Eigen::Vector3d UnicycleRk4::step(const Eigen::Vector3d& x, const Eigen::Vector2d& u) const {
-  const HeadingSums sum = heading_sums(x(2), 0.5 * h_ * u(1), 2 * nsub_);
+  const HeadingSums sum = heading_sums<0>(x(2), 0.5 * h_ * u(1), 2 * nsub_);
   const double k = h_ / 6.0;
   return {x(0) + k * u(0) * sum.c0, x(1) + k * u(0) * sum.s0, x(2) + ts_ * u(1)};
 }
 
 Eigen::Vector3d UnicycleRk4::step(const Eigen::Vector3d& x, const Eigen::Vector2d& u,
                                   IntervalJacobians& jac) const {
-  const HeadingSums sum = heading_sums(x(2), 0.5 * h_ * u(1), 2 * nsub_);
+  const HeadingSums sum = heading_sums<1>(x(2), 0.5 * h_ * u(1), 2 * nsub_);
   const double k = h_ / 6.0;
   const double ku = k * u(0);
   // d/dpsi of cos(psi + i a) = -sin(...); d/dr = -sin(...) * i h / 2.
@@ -65,7 +71,7 @@ Eigen::Matrix3d UnicycleRk4::position_curvature(double psi, const Eigen::Vector2
   // (...), x+ = x + k u A_c, y+ = y + k u A_s (k = h/6); d th_i/d psi = 1 and d th_i/d r = i b give, e.g.,
   // d^2 x+/d psi d r = -k u b B_c and d^2 x+/d r^2 = -k u b^2 C_c. Contracted with lambda = (l_x, l_y):
   const double b = 0.5 * h_;
-  const HeadingSums sum = heading_sums(psi, b * u(1), 2 * nsub_);
+  const HeadingSums sum = heading_sums<2>(psi, b * u(1), 2 * nsub_);
   const double ac = sum.c0, as = sum.s0, bc = sum.c1, bs = sum.s1, cc = sum.c2, cs = sum.s2;
   const double k = h_ / 6.0, lx = lambda(0), ly = lambda(1);
   const double pp = -k * u(0) * (lx * ac + ly * as);
