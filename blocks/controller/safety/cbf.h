@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <optional>
 
 #include "runtime/param_table.h"
 #include "blocks/library/types.h"
@@ -36,6 +38,16 @@ struct ObstacleSet {
     return true;
   }
 };
+
+// The obstacle of one slot of an obstacles signal, [x, y, vx, vy, r_safe] at `fields`; none for an empty slot
+// (r_safe <= 0) or a slot with a non-finite field. Shared by the blocks that read world.obstacles' records.
+inline std::optional<Obstacle> obstacle_in_slot(const double* fields) {
+  const Obstacle o{fields[0], fields[1], fields[2], fields[3], fields[4]};
+  const bool finite = std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.vx) && std::isfinite(o.vy) &&
+                      std::isfinite(o.r_safe);
+  if (!finite || !(o.r_safe > 0.0)) return std::nullopt;
+  return o;
+}
 
 // The side the avoidance turn prefers while approaching, independent of any frame convention:
 // left = counter-clockwise seen from above (r > 0 about Z up, Fig. 2). The paper's default is left.

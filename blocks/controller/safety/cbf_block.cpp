@@ -61,13 +61,10 @@ class CbfBlock final : public Block {
     laws::ObstacleSet set;
     const int n = static_cast<int>(o.size()) / kObstacleFields;
     for (int i = 0; i < n && i < static_cast<int>(laws::kMaxObstacles); ++i) {
-      const laws::Obstacle ob{o[5 * i], o[5 * i + 1], o[5 * i + 2], o[5 * i + 3], o[5 * i + 4]};
-      // Empty slots (r_safe <= 0) and slots with a non-finite field carry no obstacle.
-      if (!(ob.r_safe > 0.0) || !std::isfinite(ob.x) || !std::isfinite(ob.y) || !std::isfinite(ob.vx) ||
-          !std::isfinite(ob.vy) || !std::isfinite(ob.r_safe))
-        continue;
+      const std::optional<laws::Obstacle> ob = laws::obstacle_in_slot(o.data() + kObstacleFields * i);
+      if (!ob) continue;
       slot_[set.count] = i;
-      set.push(ob);
+      set.push(*ob);
     }
     const auto p = in<3>(pose_);
     const auto u = in<2>(u_c_);

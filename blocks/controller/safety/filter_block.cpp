@@ -71,11 +71,7 @@ class FilterBlock final : public Block {
     laws::ObstacleSet set;
     const int n = static_cast<int>(o.size()) / kObstacleFields;
     for (int i = 0; i < n; ++i) {
-      const laws::Obstacle ob{o[5 * i], o[5 * i + 1], o[5 * i + 2], o[5 * i + 3], o[5 * i + 4]};
-      if (!(ob.r_safe > 0.0) || !std::isfinite(ob.x) || !std::isfinite(ob.y) || !std::isfinite(ob.vx) ||
-          !std::isfinite(ob.vy) || !std::isfinite(ob.r_safe))
-        continue;  // empty slot, or no usable obstacle
-      set.push(ob);
+      if (const auto ob = laws::obstacle_in_slot(o.data() + kObstacleFields * i)) set.push(*ob);
     }
     const auto q = in<3>(pose_);
     const auto u = in<2>(u_d_);
