@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libsundials-dev
   libgtest-dev googletest
   cyclonedds-dev cyclonedds-tools      # idlc lives in cyclonedds-tools
+  openssl libssl-dev                   # DDS Security: scripts/make-security.sh, and io/dds/security.cpp checks the files
   coinor-libipopt-dev                  # reference solver for the NMPC tests
   zlib1g-dev libfreetype-dev fonts-dejavu-core   # PNG plots
   libopenmpi-dev openmpi-bin           # trellis sweep across an MPI job (optional for the build; tested)

@@ -32,8 +32,24 @@ add_library(trellis_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/security.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp)
 target_link_libraries(trellis_dds PUBLIC trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
+
+# DDS Security (security.cpp): OpenSSL checks the files before Cyclone loads them; Cyclone's plugins are loaded
+# by path, since Debian installs them outside the loader's search path (<libdir>/libddsc0debian/).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(trellis_dds PRIVATE OpenSSL::Crypto)
+find_path(TRELLIS_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+          HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/libddsc0debian
+          PATH_SUFFIXES libddsc0debian
+          DOC "folder of Cyclone DDS's security plugins (libdds_security_auth.so, ...)")
+if(TRELLIS_DDS_SECURITY_PLUGIN_DIR)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/security.cpp PROPERTIES
+    COMPILE_DEFINITIONS "TRELLIS_DDS_SECURITY_PLUGIN_DIR=\"${TRELLIS_DDS_SECURITY_PLUGIN_DIR}\"")
+else()
+  message(STATUS "trellis: Cyclone DDS security plugins not found; DDS Security will look them up by name")
+endif()
 set_target_properties(trellis_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Ping-pong latency between two processes on loopback (a benchmark, not a test): docs/dds.md.

@@ -64,7 +64,8 @@ bool looks_like_ipv4(std::string_view s) {
 }
 
 std::string render(std::string_view interface_attrs, bool multicast, const std::vector<std::string>& peers,
-                   std::string_view tag, int max_index, bool host_only) {
+                   std::string_view tag, int max_index, bool host_only,
+                   const std::optional<SecurityFiles>& security) {
   std::string x;
   x += "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>";
   x += "<Interfaces><NetworkInterface ";
@@ -95,7 +96,9 @@ std::string render(std::string_view interface_attrs, bool multicast, const std::
     }
     x += "</Peers>";
   }
-  x += "</Discovery></Domain></CycloneDDS>";
+  x += "</Discovery>";
+  if (security) x += security_config_xml(*security);
+  x += "</Domain></CycloneDDS>";
   return x;
 }
 
@@ -113,7 +116,7 @@ std::string loopback_config(const LoopbackConfig& config) {
     if (p != "127.0.0.1") peers.push_back(p);
   }
   return render("name=\"lo\"", config.multicast, peers, config.discovery_tag, config.max_auto_participant_index,
-                true);
+                true, config.security);
 }
 
 std::string network_config(const NetworkConfig& config) {
@@ -131,7 +134,7 @@ std::string network_config(const NetworkConfig& config) {
   const std::string attrs =
       (looks_like_ipv4(config.interface) ? "address=\"" : "name=\"") + xml_escape(config.interface) + "\"";
   return render(attrs, config.multicast, config.peers, config.discovery_tag, config.max_auto_participant_index,
-                false);
+                false, config.security);
 }
 
 std::string unique_discovery_tag(std::string_view prefix) {

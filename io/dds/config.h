@@ -9,9 +9,12 @@
 // processes, two engineers on one machine) on the same domain id never see each other.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "io/dds/security.h"
 
 namespace trellis::dds {
 
@@ -28,6 +31,8 @@ struct LoopbackConfig {
   // Unicast discovery only: further loopback peers besides 127.0.0.1 (e.g. "127.0.0.2"); each must be an IPv4
   // address in 127.0.0.0/8, anything else is refused.
   std::vector<std::string> extra_peers{};
+  // DDS Security (io/dds/security.h): the <Security> element with these files; none: no security.
+  std::optional<SecurityFiles> security{};
 };
 
 // The XML configuration for loopback-only operation. Throws std::invalid_argument on a bad value.
@@ -43,6 +48,7 @@ struct NetworkConfig {
   std::vector<std::string> peers{};
   std::string discovery_tag{};
   int max_auto_participant_index = 50;
+  std::optional<SecurityFiles> security{};
 };
 
 // The XML configuration for a real network interface. Throws std::invalid_argument on a bad value (empty

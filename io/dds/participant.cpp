@@ -1,5 +1,6 @@
 #include "io/dds/participant.h"
 
+#include <memory>
 #include <string>
 
 #include "io/dds/error.h"
@@ -43,12 +44,28 @@ Participant::Participant(uint32_t domain_id, const std::string& config_xml) {
   create(domain_id, domain.entity_);
 }
 
-void Participant::create(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain) {
+Participant::Participant(const Domain& domain, const SecurityFiles& security) {
+  create_secured(domain.id(), domain.entity_, security);
+}
+
+Participant::Participant(uint32_t domain_id, const SecurityFiles& security) {
+  create_secured(domain_id, nullptr, security);
+}
+
+void Participant::create_secured(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain,
+                                 const SecurityFiles& security) {
+  check_security_files(security);
+  const std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(security_qos(security), &dds_delete_qos);
+  create(domain_id, std::move(domain), qos.get());
+}
+
+void Participant::create(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain, const dds_qos_t* qos) {
   check_domain_id(domain_id, "create participant");
-  const dds_entity_t p = dds_create_participant(domain_id, nullptr, nullptr);
+  const dds_entity_t p = dds_create_participant(domain_id, qos, nullptr);
   if (p < 0)
     throw Error("create participant on domain " + std::to_string(domain_id) +
-                    " (is CYCLONEDDS_URI valid? Cyclone logs the offending element on stderr)",
+                    " (is CYCLONEDDS_URI valid? are the security files accepted? Cyclone logs the reason on "
+                    "stderr)",
                 p);
   domain_id_ = domain_id;
   entity_ = std::make_shared<const detail::Entity>(p, std::move(domain));

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "io/dds/security.h"
+
 namespace trellis::dds {
 
 // Highest usable domain id: RTPS's default port mapping (7400 + 250 * id + offsets) must stay below 65536.
@@ -57,13 +59,21 @@ class Participant {
   explicit Participant(uint32_t domain_id);
   // Convenience: creates a Domain with config_xml and a participant on it (one per process and domain id).
   Participant(uint32_t domain_id, const std::string& config_xml);
+  // A participant of its own identity on a domain of this process (security by QoS properties, dds.sec.*), so
+  // that one process can hold participants of several identities (tests). Throws SecurityError for a bad file
+  // (check_security_files) and Error when Cyclone refuses the participant.
+  Participant(const Domain& domain, const SecurityFiles& security);
+  // The same on domain_id as configured by CYCLONEDDS_URI (or this process's Domain of that id).
+  Participant(uint32_t domain_id, const SecurityFiles& security);
 
   dds_entity_t handle() const noexcept { return entity_->handle(); }
   uint32_t domain_id() const noexcept { return domain_id_; }
   const std::shared_ptr<const detail::Entity>& entity() const noexcept { return entity_; }
 
  private:
-  void create(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain);
+  void create(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain, const dds_qos_t* qos = nullptr);
+  void create_secured(uint32_t domain_id, std::shared_ptr<const detail::Entity> domain,
+                      const SecurityFiles& security);
   uint32_t domain_id_ = 0;
   std::shared_ptr<const detail::Entity> entity_;
 };

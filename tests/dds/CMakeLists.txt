@@ -1,5 +1,5 @@
 # DDS transport tests: loopback only (127.0.0.1 / lo), each test on its own domain id (150..199 belong to
-# tests/dds) with a discovery tag unique to the process, 60 s alarm per test.
+# tests/dds; 200..209 security_test.cpp) with a discovery tag unique to the process, 60 s alarm per test.
 if(NOT TRELLIS_WITH_DDS)
   return()
 endif()
@@ -26,3 +26,12 @@ trellis_test(dds_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/
              LIBS trellis_dds LABELS dds)
 target_compile_definitions(dds_alloc_test PRIVATE TRELLIS_DDS_PEER="$<TARGET_FILE:trellis_dds_peer>")
 add_dependencies(dds_alloc_test trellis_dds_peer)
+
+# DDS Security: keystores made at test time by scripts/make-security.sh (needs openssl), peers in other processes.
+add_executable(trellis_dds_security_peer security_peer_main.cpp)
+target_link_libraries(trellis_dds_security_peer PRIVATE trellis_dds trellis_warnings)
+trellis_test(dds_security_test SOURCES security_test.cpp LIBS trellis_dds LABELS dds)
+target_compile_definitions(dds_security_test PRIVATE
+  TRELLIS_DDS_SECURITY_PEER="$<TARGET_FILE:trellis_dds_security_peer>"
+  TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh")
+add_dependencies(dds_security_test trellis_dds_security_peer)

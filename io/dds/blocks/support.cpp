@@ -61,6 +61,7 @@ std::string DomainSettings::describe() const {
   } else {
     s += "$CYCLONEDDS_URI";
   }
+  if (security) s += ", secured as '" + security->identity_certificate + "'";
   return s;
 }
 
@@ -90,7 +91,34 @@ DomainSettings resolve_domain(const Params& p) {
     for (char c : s.discovery_tag)
       if (static_cast<unsigned char>(c) < 0x20) throw ParamError("discovery_tag", "contains a control character");
   }
+  s.security = security_from_environment();
   return s;
+}
+
+std::string security_env_name(std::string_view field) {
+  std::string name = "TRELLIS_DDS_SECURITY_";
+  for (char c : field) name += static_cast<char>(c >= 'a' && c <= 'z' ? c - 'a' + 'A' : c);
+  return name;
+}
+
+std::optional<SecurityFiles> security_from_environment() {
+  SecurityFiles files;
+  std::string missing;
+  bool any = false;
+  for (const char* field : kSecurityFields) {
+    const std::string var = security_env_name(field);
+    if (const char* v = env(var.c_str())) {
+      security_field(files, field) = v;
+      any = true;
+    } else {
+      missing += (missing.empty() ? "$" : ", $") + var;
+    }
+  }
+  if (!any) return std::nullopt;
+  if (!missing.empty())
+    throw ParamError("", "DDS Security is configured only in part: " + missing +
+                             " not set (set all six $TRELLIS_DDS_SECURITY_* or none)");
+  return files;
 }
 
 std::shared_ptr<const Participant> shared_participant(const DomainSettings& settings) {
@@ -107,12 +135,20 @@ std::shared_ptr<const Participant> shared_participant(const DomainSettings& sett
     }
     entries.erase(it);
   }
+  // Bad security files are reported by field and file here, before any DDS entity of this process exists.
+  if (settings.security) check_security_files(*settings.security);
   std::shared_ptr<OwnedParticipant> owned;
   if (settings.transport == Transport::loopback) {
-    auto domain = std::make_unique<Domain>(settings.domain_id,
-                                           loopback_config({.discovery_tag = settings.discovery_tag}));
+    auto domain = std::make_unique<Domain>(
+        settings.domain_id,
+        loopback_config({.discovery_tag = settings.discovery_tag, .security = settings.security}));
     Participant participant(*domain);
     owned = std::make_shared<OwnedParticipant>(OwnedParticipant{std::move(domain), std::move(participant)});
+  } else if (settings.security) {
+    // $CYCLONEDDS_URI configures the network; the identity comes with the participant's QoS (dds.sec.*), which
+    // takes precedence over a <Security> element in the environment's configuration.
+    owned = std::make_shared<OwnedParticipant>(
+        OwnedParticipant{nullptr, Participant(settings.domain_id, *settings.security)});
   } else {
     owned = std::make_shared<OwnedParticipant>(OwnedParticipant{nullptr, Participant(settings.domain_id)});
   }

@@ -9,6 +9,10 @@
 //               machine unless asked to); `loopback`: always loopback_config(); `environment`: whatever
 //               $CYCLONEDDS_URI says (Cyclone's defaults, i.e. every interface with multicast, when unset).
 //   discovery tag (loopback only): the block's `discovery_tag`, else $TRELLIS_DDS_TAG, else none.
+//   security:   DDS Security with the files named by $TRELLIS_DDS_SECURITY_<FIELD> (FIELD one of IDENTITY_CA,
+//               IDENTITY_CERTIFICATE, PRIVATE_KEY, PERMISSIONS_CA, GOVERNANCE, PERMISSIONS; `trellis launch`
+//               sets them from its `security:` section): all six or none; none: no security. The files are
+//               checked (io/dds/security.h) before the participant is created. docs/security.md.
 // Every block of a process on one domain id shares one Participant; two blocks that ask for different transports
 // on one domain id are an error (reported when the graph is initialised).
 //
@@ -20,6 +24,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +40,7 @@ struct DomainSettings {
   std::uint32_t domain_id = 0;
   Transport transport = Transport::loopback;
   std::string discovery_tag;  // loopback only
+  std::optional<SecurityFiles> security;
   std::string describe() const;  // "domain 42, loopback, tag 'x'"
   bool operator==(const DomainSettings&) const = default;
 };
@@ -42,8 +48,15 @@ struct DomainSettings {
 // From the block's parameters (domain_id, transport, discovery_tag) and the environment; throws ParamError.
 DomainSettings resolve_domain(const Params& p);
 
+// The environment variable of a security field: "identity_ca" -> "TRELLIS_DDS_SECURITY_IDENTITY_CA".
+std::string security_env_name(std::string_view field);
+// The files named by the $TRELLIS_DDS_SECURITY_* variables; none when none is set. Throws ParamError when only
+// some are set (naming the missing ones).
+std::optional<SecurityFiles> security_from_environment();
+
 // The process's participant for these settings, created on first use. Throws std::runtime_error when this
-// process already talks on the domain id with other settings, or Error when Cyclone refuses.
+// process already talks on the domain id with other settings, SecurityError for a bad security file (before any
+// DDS entity exists), or Error when Cyclone refuses.
 std::shared_ptr<const Participant> shared_participant(const DomainSettings& settings);
 
 // The common parameters of every DDS block: topic, qos, depth, domain_id, transport, discovery_tag.
