@@ -10,10 +10,19 @@
 //   output: out/field             # each process writes to <output>/<name>/ (relative to the current directory)
 //   stop_timeout: 5               # s from SIGTERM to SIGKILL, per process
 //   duration: 0                   # s before everything is stopped; 0: until SIGINT/SIGTERM
+//   security:                     # optional: DDS Security for every process (docs/security.md), paths
+//     identity_ca: keys/public/ca.cert.pem          # relative to this file; the fields every process shares
+//     permissions_ca: keys/public/ca.cert.pem
+//     governance: keys/enclaves/governance.p7s
 //   processes:
 //     - {name: sim_robot, graph: ../graphs/deploy/sim_robot.yaml}          # graphs relative to this file
-//     - {name: robot, graph: ../graphs/deploy/robot.yaml, args: [--rt-priority, 80], on_exit: stop_all}
+//     - {name: robot, graph: ../graphs/deploy/robot.yaml, args: [--rt-priority, 80], on_exit: stop_all,
+//        security: {enclave: keys/enclaves/robot}}  # an SROS2 enclave folder, or the six fields one by one
 //     - {name: operator, graph: ../graphs/deploy/operator.yaml, delay: 0.5}
+//
+// With security, every process gets all six files (a process's own field, else the launch file's, else its
+// enclave's), each is checked before any process starts, and they reach the process as $TRELLIS_DDS_SECURITY_*
+// (io/dds/blocks/support.h), so that a bad file stops the deployment before anything runs.
 //
 // The launcher itself never opens DDS (a process that uses Cyclone must not fork); children are spawned fresh
 // with posix_spawn, in a process group of their own so that a terminal's Ctrl-C reaches only the launcher, which
@@ -37,6 +46,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -48,7 +59,9 @@
 #include "runtime/yaml_util.h"
 
 #ifdef TRELLIS_HAVE_DDS_BLOCKS
+#include "io/dds/blocks/support.h"
 #include "io/dds/config.h"
+#include "io/dds/security.h"
 #endif
 
 extern char** environ;
@@ -62,12 +75,17 @@ using Clock = std::chrono::steady_clock;
 std::atomic<int> launch_signal{0};
 extern "C" void on_launch_signal(int sig) { launch_signal.store(sig); }
 
+// A process's DDS Security files by field name (kSecurityFields), resolved paths; empty when security is off.
+using SecurityPaths = std::vector<std::pair<std::string, std::string>>;
+
 struct ProcessSpec {
   std::string name;
   std::string graph;  // resolved path
   std::vector<std::string> args;
   bool stop_all_on_exit = false;
   double delay_s = 0.0;
+  SecurityPaths security;
+  SourceLoc loc;  // of the process's entry, for errors found after reading
 };
 
 struct LaunchSpec {
@@ -78,6 +96,7 @@ struct LaunchSpec {
   std::string output;
   double stop_timeout_s = 5.0;
   double duration_s = 0.0;
+  bool secured = false;
   std::vector<ProcessSpec> processes;
 };
 
@@ -125,6 +144,52 @@ const std::vector<ParamSpec>& process_settings() {
   return specs;
 }
 
+// The six files of DDS Security (io/dds/security.h, kSecurityFields: the same names and order; repeated here so
+// that a build without DDS still reads the file), as path settings; a process's section also takes `enclave`.
+const char* const kSecurityFieldNames[] = {"identity_ca", "identity_certificate", "private_key",
+                                           "permissions_ca", "governance", "permissions"};
+
+std::vector<ParamSpec> security_specs(bool with_enclave) {
+  std::vector<ParamSpec> specs;
+  for (const char* f : kSecurityFieldNames) specs.push_back(param::path(f, "", "DDS Security file (docs/security.md)"));
+  if (with_enclave)
+    specs.push_back(param::path("enclave", "", "an SROS2 enclave folder: the fields not given, by SROS2's names"));
+  return specs;
+}
+const std::vector<ParamSpec>& shared_security_settings() {
+  static const std::vector<ParamSpec> specs = security_specs(false);
+  return specs;
+}
+const std::vector<ParamSpec>& process_security_settings() {
+  static const std::vector<ParamSpec> specs = security_specs(true);
+  return specs;
+}
+
+// SROS2's file names in an enclave folder, by field (the order of kSecurityFieldNames).
+const char* const kEnclaveFileNames[] = {"identity_ca.cert.pem", "cert.pem", "key.pem", "permissions_ca.cert.pem",
+                                         "governance.p7s", "permissions.p7s"};
+
+// A process's files: its own field, else the launch file's, else its enclave's. Unset fields are reported.
+SecurityPaths resolve_security(const Params* shared, const YAML::Node& own_node, const ProcessSpec& ps,
+                               const std::string& path, DiagnosticSink& sink) {
+  std::optional<Params> own;
+  if (own_node) own = read_settings(own_node, path, process_security_settings(), {}, "a process's security", sink);
+  const std::string enclave = own ? own->text("enclave") : std::string();
+  const SourceLoc where = own_node ? loc_of(own_node, path) : ps.loc;
+  SecurityPaths out;
+  for (std::size_t i = 0; i < std::size(kSecurityFieldNames); ++i) {
+    const char* f = kSecurityFieldNames[i];
+    std::string v = own ? own->text(f) : std::string();
+    if (v.empty() && shared != nullptr) v = shared->text(f);
+    if (v.empty() && !enclave.empty()) v = (fs::path(enclave) / kEnclaveFileNames[i]).string();
+    if (v.empty())
+      sink.error(where, "process '" + ps.name + "': security." + f +
+                     " is not set (give it in the process's security:, the launch file's security:, or an enclave:)");
+    out.emplace_back(f, v);
+  }
+  return out;
+}
+
 bool valid_process_name(const std::string& name) {
   return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
@@ -132,9 +197,10 @@ bool valid_process_name(const std::string& name) {
 }
 
 ProcessSpec read_process(const YAML::Node& p, const std::string& path, const std::vector<ProcessSpec>& earlier,
-                         DiagnosticSink& sink) {
-  const Params q = read_settings(p, path, process_settings(), {"args"}, "a process", sink);
+                         const Params* shared_security, bool secured, DiagnosticSink& sink) {
+  const Params q = read_settings(p, path, process_settings(), {"args", "security"}, "a process", sink);
   ProcessSpec ps;
+  ps.loc = loc_of(p, path);
   if (!p.IsMap()) return ps;
   ps.name = q.text("name");
   if (p["name"] && !valid_process_name(ps.name))
@@ -151,6 +217,7 @@ ProcessSpec read_process(const YAML::Node& p, const std::string& path, const std
       else sink.error(loc_of(a, path), "args is a list of strings, found " + std::string(yaml_type_name(a)));
     }
   }
+  if (secured) ps.security = resolve_security(shared_security, p["security"], ps, path, sink);
   return ps;
 }
 
@@ -165,7 +232,8 @@ LaunchSpec read_launch_file(const std::string& path) {
     throw GraphError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
   }
   DiagnosticSink sink;
-  const Params settings = read_settings(root, path, launch_settings(), {"processes"}, "a launch file", sink);
+  const Params settings =
+      read_settings(root, path, launch_settings(), {"processes", "security"}, "a launch file", sink);
   if (!root.IsMap()) sink.throw_if_any();
   LaunchSpec s;
   s.name = settings.text("name").empty() ? fs::path(path).stem().string() : settings.text("name");
@@ -182,14 +250,42 @@ LaunchSpec read_launch_file(const std::string& path) {
   s.stop_timeout_s = settings.real("stop_timeout");
   s.duration_s = settings.real("duration");
   const YAML::Node procs = root["processes"];
+  std::optional<Params> shared_security;
+  if (const YAML::Node sec = root["security"])
+    shared_security = read_settings(sec, path, shared_security_settings(), {}, "the launch file's security", sink);
+  // Security is on for all processes or none: a secured participant never talks to an unsecured one.
+  s.secured = shared_security.has_value();
+  if (procs && procs.IsSequence())
+    for (const YAML::Node& p : procs) s.secured = s.secured || (p.IsMap() && p["security"]);
   if (!procs || !procs.IsSequence() || procs.size() == 0) {
     sink.error(loc_of(procs ? procs : root, path), "'processes' must list at least one process");
   } else {
-    for (const YAML::Node& p : procs) s.processes.push_back(read_process(p, path, s.processes, sink));
+    for (const YAML::Node& p : procs)
+      s.processes.push_back(read_process(p, path, s.processes, shared_security ? &*shared_security : nullptr,
+                                         s.secured, sink));
   }
   sink.throw_if_any();
   return s;
 }
+
+#ifdef TRELLIS_HAVE_DDS_BLOCKS
+// Every process's files checked (io/dds/security.h) before any process starts; throws GraphError with each
+// problem at its process.
+void check_security(const LaunchSpec& spec) {
+  DiagnosticSink sink;
+  for (const ProcessSpec& p : spec.processes) {
+    if (p.security.empty()) continue;
+    dds::SecurityFiles files;
+    for (const auto& [field, file] : p.security) dds::security_field(files, field) = file;
+    try {
+      dds::check_security_files(files);
+    } catch (const dds::SecurityError& e) {
+      sink.error(p.loc, "process '" + p.name + "': " + e.what());
+    }
+  }
+  sink.throw_if_any();
+}
+#endif
 
 std::string describe_status(const Running& r) {
   if (!r.exited) return "still running";
@@ -265,6 +361,7 @@ int launch_command(const Options& o) {
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string kv = *e;
     if (drop(kv, "TRELLIS_DDS_DOMAIN") || drop(kv, "ROS_DOMAIN_ID") || drop(kv, "TRELLIS_DDS_TAG")) continue;
+    if (drop(kv, "TRELLIS_DDS_SECURITY_")) continue;  // the launch file decides security, like the domain
     if (spec.loopback && drop(kv, "CYCLONEDDS_URI")) continue;
     env.push_back(kv);
   }
@@ -279,9 +376,20 @@ int launch_command(const Options& o) {
     return kRunFailed;
 #endif
   }
-  std::vector<char*> envp;
-  for (auto& s : env) envp.push_back(s.data());
-  envp.push_back(nullptr);
+#ifdef TRELLIS_HAVE_DDS_BLOCKS
+  try {
+    check_security(spec);
+  } catch (const GraphError& e) {
+    for (const Diagnostic& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
+    std::fprintf(stderr, "trellis launch: no process started\n");
+    return kInvalidGraph;
+  }
+#else
+  if (spec.secured) {
+    std::fprintf(stderr, "trellis: this build has no DDS (TRELLIS_WITH_DDS=OFF): 'security' is unavailable\n");
+    return kRunFailed;
+  }
+#endif
 
   struct sigaction action {};
   action.sa_handler = on_launch_signal;
@@ -293,6 +401,7 @@ int launch_command(const Options& o) {
   std::printf("trellis launch: %s on DDS domain %d, %s%s, output %s/\n", spec.name.c_str(), spec.domain_id,
               spec.loopback ? "loopback only" : "CYCLONEDDS_URI from the environment",
               spec.loopback ? (", discovery tag " + spec.tag).c_str() : "", spec.output.c_str());
+  if (spec.secured) std::printf("trellis launch: DDS Security on (every process has its own identity)\n");
   std::fflush(stdout);
 
   std::vector<Running> running(spec.processes.size());
@@ -334,6 +443,14 @@ int launch_command(const Options& o) {
     sigaddset(&defaults, SIGTERM);
     posix_spawnattr_setsigdefault(&attr, &defaults);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+    // The process's environment: the deployment's, with its own security files.
+    std::vector<std::string> process_env = env;
+#ifdef TRELLIS_HAVE_DDS_BLOCKS
+    for (const auto& [field, file] : p.security) process_env.push_back(dds::blocks::security_env_name(field) + "=" + file);
+#endif
+    std::vector<char*> envp;
+    for (auto& kv : process_env) envp.push_back(kv.data());
+    envp.push_back(nullptr);
     pid_t pid = -1;
     const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);

@@ -35,3 +35,10 @@ target_compile_definitions(dds_security_test PRIVATE
   TRELLIS_DDS_SECURITY_PEER="$<TARGET_FILE:trellis_dds_security_peer>"
   TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh")
 add_dependencies(dds_security_test trellis_dds_security_peer)
+# trellis launch with a security: section (needs the CLI and the DDS blocks).
+if(TARGET trellis_dds_blocks)
+  trellis_test(dds_security_launch_test SOURCES security_launch_test.cpp LIBS trellis_dds_blocks LABELS "dds;deploy")
+  target_compile_definitions(dds_security_launch_test PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>"
+    TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh" TRELLIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(dds_security_launch_test trellis)
+endif()

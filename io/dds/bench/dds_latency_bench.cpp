@@ -8,11 +8,13 @@
 //
 //   trellis_dds_latency_bench [--samples 20000] [--warmup 1000] [--out joy|twist] [--wait waitset|spin]
 //                             [--period-us 0] [--qos default|sensor_data] [--net loopback|multicast]
-//                             [--domain 149] [--axes 4] [--buttons 12]
+//                             [--domain 149] [--axes 4] [--buttons 12] [--security ENCLAVE]
 //
 // --wait waitset: each side sleeps in dds_waitset_wait until data arrives (wake-up latency included);
 // --wait spin: each side polls take_latest() without sleeping (needs a free core per side).
 // --period-us P: one ping every P microseconds (absolute schedule, like a control tick) instead of back to back.
+// --security ENCLAVE: both sides secured with the enclave folder ENCLAVE (the `bench` identity of
+// scripts/make-security.sh --bench: its governance encrypts rt/trellis_bench/* like the command topics).
 // Loopback only; a discovery tag unique to the run isolates it from anything else on the domain id.
 #include <dds/version.h>
 #include <signal.h>
@@ -54,6 +56,7 @@ struct Options {
   std::string wait = "waitset";
   std::string qos = "default";
   std::string net = "loopback";
+  std::string security;  // enclave folder; empty: no DDS Security
   uint32_t domain = 149;
   int samples = 20000;
   int warmup = 1000;
@@ -88,7 +91,12 @@ class Waiter {
 };
 
 std::string config_for(const Options& o) {
-  return loopback_config({.discovery_tag = o.tag, .multicast = o.net == "multicast"});
+  LoopbackConfig c{.discovery_tag = o.tag, .multicast = o.net == "multicast"};
+  if (!o.security.empty()) {
+    c.security = enclave_files(o.security);
+    check_security_files(*c.security);
+  }
+  return loopback_config(c);
 }
 
 // ---- pong -----------------------------------------------------------------------------------------------------
@@ -225,6 +233,10 @@ int run_ping(const Options& o, const char* self) {
                                    std::to_string(o.domain),
                                    "--warmup",
                                    std::to_string(o.warmup)};
+  if (!o.security.empty()) {
+    args.push_back("--security");
+    args.push_back(o.security);
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -334,6 +346,7 @@ int run_ping(const Options& o, const char* self) {
         o.period_us > 0 ? ("one ping every " + std::to_string(o.period_us) + " us").c_str() : "back to back");
     std::printf("machine: %s, %u CPUs, Linux %s; Cyclone DDS %s\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), u.release, DDS_VERSION);
+    std::printf("DDS Security: %s\n", o.security.empty() ? "off" : ("on, enclave " + o.security).c_str());
     std::printf("samples: %zu measured after %d warm-up, %d lost\n", rtt.size(), o.warmup, lost);
     if (rtt.empty()) {
       rc = 1;
@@ -394,6 +407,8 @@ int main(int argc, char** argv) {
       o.axes = std::stoi(v);
     else if (k == "--buttons")
       o.buttons = std::stoi(v);
+    else if (k == "--security")
+      o.security = v;
     else {
       std::fprintf(stderr, "unknown option %s (see the header of dds_latency_bench.cpp)\n", k.c_str());
       return 2;
