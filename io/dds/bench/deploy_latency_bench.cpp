@@ -17,7 +17,10 @@
 //
 //   trellis_deploy_latency_bench [--samples 20000] [--warmup 500] [--tick event|periodic] [--period-us 10000]
 //                                [--graph graphs/deploy/bench_latency.yaml] [--domain 60] [--pace-us 1000]
-//                                [--rt-priority N]
+//                                [--rt-priority N] [--security ENCLAVE]
+// --security ENCLAVE: both processes secured with the enclave folder ENCLAVE (the `bench` identity of
+// scripts/make-security.sh --bench; the robot side's blocks get it as $TRELLIS_DDS_SECURITY_*, as under
+// `trellis launch`).
 // --rt-priority N: both processes ask for SCHED_FIFO priority N before they open DDS (so Cyclone's threads
 // inherit it), as `trellis deploy --rt-priority N` does; refused: a warning, and the default scheduler.
 // Run from the repository root. Loopback only, a discovery tag unique to the run.
@@ -38,6 +41,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -78,7 +82,13 @@ struct Options {
   int period_us = 10000;
   int pace_us = 1000;
   int rt_priority = 0;
+  std::string security;  // enclave folder; empty: no DDS Security
 };
+
+std::optional<trellis::dds::SecurityFiles> security_of(const Options& o) {
+  if (o.security.empty()) return std::nullopt;
+  return trellis::dds::enclave_files(o.security);
+}
 
 // SCHED_FIFO for this thread and the threads it creates afterwards (Cyclone's included). Returns what happened.
 std::string ask_for_fifo(int priority) {
@@ -138,7 +148,7 @@ std::string cpu_model() {
 
 int run_operator(const Options& o) {
   (void)ask_for_fifo(o.rt_priority);
-  const Domain domain(o.domain, loopback_config({.discovery_tag = o.tag}));
+  const Domain domain(o.domain, loopback_config({.discovery_tag = o.tag, .security = security_of(o)}));
   const Participant p(domain);
   Writer<msg::Joy> joy(p, "trellis_bench/joy", QosProfile::ros_default());
   Reader<msg::Twist> cmd(p, "trellis_bench/cmd_vel", QosProfile::ros_default());
@@ -208,6 +218,10 @@ int run_robot(const Options& o, int argc, char** argv) {
                                    "--warmup", std::to_string(o.warmup), "--period-us", std::to_string(o.period_us),
                                    "--pace-us", std::to_string(o.pace_us), "--results", results,
                                    "--rt-priority", std::to_string(o.rt_priority)};
+  if (!o.security.empty()) {
+    args.push_back("--security");
+    args.push_back(o.security);
+  }
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());
   cargv.push_back(nullptr);
@@ -222,6 +236,12 @@ int run_robot(const Options& o, int argc, char** argv) {
   ::setenv("TRELLIS_DDS_DOMAIN", std::to_string(o.domain).c_str(), 1);
   ::setenv("TRELLIS_DDS_TAG", o.tag.c_str(), 1);
   ::unsetenv("CYCLONEDDS_URI");
+  if (const auto files = security_of(o)) {
+    trellis::dds::SecurityFiles named = *files;
+    for (const char* field : trellis::dds::kSecurityFields)
+      ::setenv(trellis::dds::blocks::security_env_name(field).c_str(),
+               trellis::dds::security_field(named, field).c_str(), 1);
+  }
   std::unique_ptr<trellis::CompiledGraph> graph;
   try {
     graph = trellis::compile_graph(trellis::load_graph(o.graph));
@@ -248,7 +268,8 @@ int run_robot(const Options& o, int argc, char** argv) {
     return 1;
   }
   const auto participant =
-      trellis::dds::blocks::shared_participant({o.domain, trellis::dds::blocks::Transport::loopback, o.tag});
+      trellis::dds::blocks::shared_participant({o.domain, trellis::dds::blocks::Transport::loopback, o.tag,
+                                                security_of(o)});
   const dds_entity_t ws = check(dds_create_waitset(participant->handle()), "waitset");
   const dds_entity_t rc = check(dds_create_readcondition(joy_reader, DDS_ANY_STATE), "read condition");
   check(dds_waitset_attach(ws, rc, 0), "attach");
@@ -321,6 +342,7 @@ int run_robot(const Options& o, int argc, char** argv) {
   std::printf("trellis_deploy_latency_bench: Joy -> %s -> cmd_vel, loopback, ROS 2 default QoS, tick %s%s\n",
               o.graph.c_str(), o.tick.c_str(),
               o.tick == "periodic" ? (" every " + std::to_string(o.period_us) + " us").c_str() : " (on Joy arrival)");
+  std::printf("DDS Security: %s\n", o.security.empty() ? "off" : ("on, enclave " + o.security).c_str());
   std::printf("machine: %s, %s %s, Cyclone DDS %s, %s, load average %.2f at the end; %d lost\n\n",
               cpu_model().c_str(), u.sysname, u.release, DDS_VERSION, scheduling.c_str(), load_average(), lost);
   std::printf("| microseconds                                 |      n |      min |   median |     mean |      p90 |      p99 |    p99.9 |      max |\n");
@@ -360,6 +382,7 @@ int main(int argc, char** argv) {
     else if (a == "--period-us") o.period_us = std::stoi(next());
     else if (a == "--pace-us") o.pace_us = std::stoi(next());
     else if (a == "--rt-priority") o.rt_priority = std::stoi(next());
+    else if (a == "--security") o.security = next();
     else {
       std::fprintf(stderr, "unknown option %s (see the comment at the top of deploy_latency_bench.cpp)\n", a.c_str());
       return 2;
