@@ -33,7 +33,7 @@ target_link_libraries(trellis_dds_security_peer PRIVATE trellis_dds trellis_warn
 trellis_test(dds_security_test SOURCES security_test.cpp LIBS trellis_dds LABELS dds)
 target_compile_definitions(dds_security_test PRIVATE
   TRELLIS_DDS_SECURITY_PEER="$<TARGET_FILE:trellis_dds_security_peer>"
-  TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh")
+  TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh" TRELLIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_security_test trellis_dds_security_peer)
 # trellis launch with a security: section (needs the CLI and the DDS blocks).
 if(TARGET trellis_dds_blocks)

@@ -109,4 +109,28 @@ TEST(DdsSecurityLaunch, AProcessWithoutAnIdentityIsRefused) {
   EXPECT_EQ(log.find(" pid "), std::string::npos) << log;
 }
 
+
+TEST(DdsSecurityEnvironment, AllSixVariablesOrNone) {
+  using trellis::dds::blocks::security_env_name;
+  using trellis::dds::blocks::security_from_environment;
+  for (const char* f : trellis::dds::kSecurityFields) ::unsetenv(security_env_name(f).c_str());
+  EXPECT_FALSE(security_from_environment().has_value());
+  ::setenv("TRELLIS_DDS_SECURITY_IDENTITY_CA", "/x/ca.pem", 1);
+  ::setenv("TRELLIS_DDS_SECURITY_GOVERNANCE", "/x/governance.p7s", 1);
+  try {
+    (void)security_from_environment();
+    ADD_FAILURE() << "two of six variables accepted";
+  } catch (const trellis::ParamError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("$TRELLIS_DDS_SECURITY_PRIVATE_KEY"), std::string::npos) << what;
+    EXPECT_EQ(what.find("$TRELLIS_DDS_SECURITY_GOVERNANCE"), std::string::npos) << what;
+  }
+  for (const char* f : trellis::dds::kSecurityFields) ::setenv(security_env_name(f).c_str(), f, 1);
+  const auto files = security_from_environment();
+  ASSERT_TRUE(files.has_value());
+  EXPECT_EQ(files->permissions_ca, "permissions_ca");
+  EXPECT_EQ(files->private_key, "private_key");
+  for (const char* f : trellis::dds::kSecurityFields) ::unsetenv(security_env_name(f).c_str());
+}
+
 }  // namespace

@@ -341,5 +341,45 @@ TEST(DdsSecurityFiles, TheConfigurationNamesEveryFileAndInstalledPlugins) {
   EXPECT_EQ(loopback_config({.discovery_tag = "t"}).find("<Security>"), std::string::npos);
 }
 
+
+// ---- the script --------------------------------------------------------------------------------------------
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DdsSecurityScript, RunningItAgainChangesNothing) {
+  const Keystores& k = keystores();
+  const std::vector<std::string> files = {k.project + "/private/ca.key.pem", k.project + "/public/ca.cert.pem",
+                                          k.project + "/enclaves/governance.p7s", k.enclave("robot") + "/key.pem",
+                                          k.enclave("robot") + "/cert.pem", k.enclave("robot") + "/permissions.p7s",
+                                          k.enclave("base") + "/permissions.p7s"};
+  std::vector<std::string> before;
+  for (const auto& f : files) before.push_back(file_text(f));
+  ASSERT_EQ(run(std::string(TRELLIS_MAKE_SECURITY) + " " + k.project + " >/dev/null"), 0);
+  for (size_t i = 0; i < files.size(); ++i) {
+    EXPECT_FALSE(before[i].empty()) << files[i];
+    EXPECT_EQ(file_text(files[i]), before[i]) << files[i] << " changed";
+  }
+}
+
+TEST(DdsSecurityScript, BadInputsAreRefusedAndWriteNothing) {
+  const std::string script = std::string(TRELLIS_MAKE_SECURITY) + " ";
+  const std::string inside = std::string(TRELLIS_SOURCE_DIR) + "/trellis-security-test-keys-" +
+                             std::to_string(::getpid());
+  EXPECT_NE(run(script + inside + " 2>/dev/null"), 0) << "a folder inside the repository";
+  EXPECT_FALSE(fs::exists(inside));
+  const std::string elsewhere = keystores().root + "/refused";
+  for (const char* args : {"--domains 5-3 ", "--domains 0-231 ", "--domains x ", "--days 0 ", "--days -4 ",
+                           "--frobnicate "}) {
+    EXPECT_NE(run(script + args + elsewhere + " 2>/dev/null"), 0) << args;
+    EXPECT_FALSE(fs::exists(elsewhere)) << args;
+  }
+  EXPECT_NE(run(script + " 2>/dev/null"), 0) << "no folder";
+}
+
 }  // namespace
 }  // namespace trellis::dds::test
