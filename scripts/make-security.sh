@@ -197,7 +197,8 @@ make_identity() {
   openssl req -new -sha256 -key "$tmp/key.pem" -subj "/O=trellis/CN=$name" -out "$tmp/req.pem"
   printf 'basicConstraints=critical,CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n' >"$tmp/ext"
   openssl x509 -req -sha256 -days "$days" -in "$tmp/req.pem" -CA "$ca_cert" -CAkey "$ca_key" \
-    -set_serial "0x$(openssl rand -hex 16)" -extfile "$tmp/ext" -out "$tmp/cert.pem" 2>/dev/null
+    -set_serial "0x$(openssl rand -hex 16)" -extfile "$tmp/ext" -out "$tmp/cert.pem" 2>"$tmp/err" ||
+    { cat "$tmp/err" >&2; echo "$0: signing the certificate of '$name' failed" >&2; exit 1; }
   mv "$tmp/key.pem" "$out/key.pem"
   mv "$tmp/cert.pem" "$out/cert.pem"
   echo "make-security: new identity $out/cert.pem"
