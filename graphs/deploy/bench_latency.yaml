@@ -21,10 +21,13 @@ blocks:
       tracker/reference.waypoints: [[0, 0], [30, 0]]
   stick:
     type: dds.remote_stick
-    params: {topic: trellis_bench/joy, feedback_topic: "", deadline: 1.0, before_first: release, on_loss: release}
+    # The benchmark carries its sequence code in axes[0] of unstamped Joys: that axis is read as u, and the stamp
+    # window is off (the stamp check itself costs a comparison).
+    params: {topic: trellis_bench/joy, feedback_topic: "", deadline: 1.0, before_first: release, on_loss: release,
+             axis_u: 0, axis_r: 1, max_delay: 0, max_future: 0}
   robot:
     type: dds.cmd_vel_writer
-    params: {topic: trellis_bench/cmd_vel, max_u: 1.0, max_r: 2.0}
+    params: {topic: trellis_bench/cmd_vel, max_u: 1.0, max_r: 2.0, max_du: 0, max_dr: 0}   # no ramp: the value is the code
 wires:
   - pose.y -> controller.pose
   - obstacles.y -> controller.obstacles

@@ -22,7 +22,7 @@ blocks:
   joy:
     type: dds.joy_writer
     sample_time: 0.01
-    params: {topic: joy, axes: 2, axis_u: 0, axis_r: 1}
+    params: {topic: joy, axes: 2, axis_u: 1, axis_r: 0}   # ROS joy/teleop_twist_joy: axes[1] forward, axes[0] yaw
   view:
     type: dds.telemetry_reader
     sample_time: 0.01

@@ -31,7 +31,7 @@ blocks:
   joy:                               # operator.yaml's Joy writer, with the three buttons (replaced by name)
     type: dds.joy_writer
     sample_time: 0.01
-    params: {topic: joy, axes: 2, axis_u: 0, axis_r: 1, buttons: 3}
+    params: {topic: joy, axes: 2, axis_u: 1, axis_r: 0, buttons: 3}   # ROS layout: axes[1] forward, axes[0] yaw
 wires:
   - feedback.target -> stick.target
   - stick.stick -> joy.stick

@@ -25,13 +25,18 @@ clock: {base_period: 0.01, duration: forever}
 blocks:
   robot:
     type: dds.cmd_vel_writer
-    params: {topic: cmd_vel, max_u: 1.0, max_r: 2.0, stop_width: 3}
+    # the base's limits (plant.base_limiter of exp8: 1 m/s, 3 m/s^2, 2 rad/s, 6 rad/s^2): clamp, then ramp
+    params: {topic: cmd_vel, max_u: 1.0, max_r: 2.0, max_du: 3.0, max_dr: 6.0, stop_width: 3}
   pose:
     type: dds.pose_reader
     params: {topic: pose, deadline: 0.3, initial_pose: [0, 0, 0]}
   stick:
     type: dds.remote_stick
-    params: {topic: joy, deadline: 0.25, on_loss: release, before_first: stop, feedback_topic: trellis/force_feedback}
+    # ROS joy/teleop_twist_joy axes (axes[1] forward, axes[0] yaw, +1 forward and left); the stick link's defaults:
+    # the writer of the first valid Joy is the operator, Joy stamped within [-0.5 s, +0.1 s] of this clock, at most
+    # 32 axes and 32 buttons (docs/deploy.md, "The stick link").
+    params: {topic: joy, deadline: 0.25, on_loss: release, before_first: stop, feedback_topic: trellis/force_feedback,
+             axis_u: 1, axis_r: 0, max_delay: 0.5, max_future: 0.1}
   obstacles:
     type: dds.obstacle_reader
     params: {topic: obstacles, capacity: 4, margin: 0.5, deadline: 0.5, on_stale: hold}

@@ -13,13 +13,13 @@ blocks:
   stick:
     type: dds.remote_stick
     params: {topic: joy, deadline: 0.25, on_loss: release, before_first: stop, feedback_topic: trellis/force_feedback,
-             buttons: 3}
+             axis_u: 1, axis_r: 0, max_delay: 0.5, max_future: 0.1, buttons: 3}
   stop:                        # bit 0 pose stale, bit 1 joystick stop, bit 2 obstacles stale, bit 3 station e-stop
     type: math.mux
     params: {widths: [1, 1, 1, 1]}
   robot:
     type: dds.cmd_vel_writer
-    params: {topic: cmd_vel, max_u: 1.0, max_r: 2.0, stop_width: 4}
+    params: {topic: cmd_vel, max_u: 1.0, max_r: 2.0, max_du: 3.0, max_dr: 6.0, stop_width: 4}
 wires:
   - "stick.buttons[2] -> stop.u4"
 log:

@@ -14,7 +14,8 @@ blocks:
   cmd_vel:
     type: dds.cmd_vel_reader
     sample_time: 0.01
-    params: {topic: cmd_vel, deadline: 0.5}
+    # the robot's own limits (exp8's base_limiter: 1 m/s, 2 rad/s): a larger command is rejected and counted
+    params: {topic: cmd_vel, deadline: 0.5, max_u: 1.0, max_r: 2.0}
   pose_out:
     type: dds.pose_writer
     params: {topic: pose, frame_id: map}

@@ -81,6 +81,14 @@ struct TakeInfo {
   uint32_t invalid = 0;                   // samples without data (writer disposed, unregistered or lost)
 };
 
+// What one take_each() call found.
+struct TakeAllInfo {
+  MonotonicClock::time_point received{};  // when this call took the samples (after the last batch)
+  uint32_t taken = 0;                     // samples removed from the reader: with data and without
+  uint32_t invalid = 0;                   // samples without data (writer disposed, unregistered or lost)
+  bool drained = false;                   // false: max_batches were full, more may be waiting for the next call
+};
+
 struct ReaderStats {
   uint64_t samples = 0;     // valid samples taken
   uint64_t delivered = 0;   // take_latest calls that returned a sample
@@ -126,6 +134,37 @@ class Reader {
   // Any type. out's buffers grow to the largest message seen and are then reused.
   bool take_latest(Sample<T>& out) { return take_impl(out.get(), nullptr); }
   bool take_latest(Sample<T>& out, TakeInfo& info) { return take_impl(out.get(), &info); }
+
+  // Never blocks. Takes every sample available, in batches of the reader's receive buffers (no allocation while
+  // messages fit them), at most max_batches batches, and calls visit(const T&, const dds_sample_info_t&) for each
+  // sample with data, oldest first within a batch. For readers that must judge every sample (the operator's stick:
+  // an invalid newest sample must not hide a valid older one). The samples are only valid during the call.
+  template <class F>
+  TakeAllInfo take_each(F&& visit, int max_batches) {
+    TakeAllInfo local;
+    for (int batch = 0; batch < max_batches; ++batch) {
+      const dds_return_t n = dds_take(handle(), ptrs_.data(), infos_.data(), capacity_, capacity_);
+      if (n < 0) throw Error("take from " + topic_name_, n);
+      local.taken += static_cast<uint32_t>(n);
+      for (int i = 0; i < n; ++i) {
+        if (!infos_[static_cast<size_t>(i)].valid_data) {
+          ++local.invalid;
+          continue;
+        }
+        ++stats_.samples;
+        visit(static_cast<const T&>(slots_[static_cast<size_t>(i)].get()), infos_[static_cast<size_t>(i)]);
+      }
+      if (static_cast<uint32_t>(n) < capacity_) {
+        local.drained = true;
+        break;
+      }
+    }
+    stats_.invalid += local.invalid;
+    local.received = MonotonicClock::now();
+    return local;
+  }
+  // Receive buffers per batch of take_each (the history depth + 1 for keep-last readers).
+  uint32_t batch_capacity() const noexcept { return capacity_; }
 
   // Monotonic time of the last take_latest() that returned a sample; empty before the first.
   std::optional<MonotonicClock::time_point> last_received() const noexcept { return last_received_; }

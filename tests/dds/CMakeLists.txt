@@ -26,3 +26,7 @@ trellis_test(dds_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/
              LIBS trellis_dds LABELS dds)
 target_compile_definitions(dds_alloc_test PRIVATE TRELLIS_DDS_PEER="$<TARGET_FILE:trellis_dds_peer>")
 add_dependencies(dds_alloc_test trellis_dds_peer)
+# Reader::take_each (the stick's take-all): order, writers, the batch bound, allocations. Its own binary (the
+# allocation counter replaces malloc); domain ids 217..219.
+trellis_test(dds_take_each_test SOURCES take_each_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/testing/alloc_counter.cpp
+             LIBS trellis_dds LABELS dds)

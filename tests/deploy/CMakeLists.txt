@@ -22,3 +22,7 @@ add_dependencies(deploy_graphs_test trellis)
 # Counts allocations per thread: its own binary (it replaces malloc for the whole process).
 trellis_test(deploy_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/testing/alloc_counter.cpp
              LIBS trellis_dds_blocks trellis_driver_blocks trellis_blocks LABELS "deploy;dds")
+# The stick link under a flood, a second writer and a stall; the cmd_vel limits and ramp (issue 15). Domain ids
+# 210..219.
+trellis_test(deploy_stick_link_test SOURCES stick_link_test.cpp LIBS trellis_dds_blocks trellis_blocks
+             LABELS "deploy;dds")

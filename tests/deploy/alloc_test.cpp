@@ -60,7 +60,7 @@ Counts run_robot(std::uint32_t domain, std::int64_t telemetry_decimation) {
   dds::Sample<m::Joy> j;
   dds::seq_resize(j->axes, 2);
   dds::seq_resize(j->buttons, 1);
-  j->axes._buffer[0] = 0.45f;
+  j->axes._buffer[1] = 0.45f;  // ROS layout: axes[1] forward
   dds::Sample<m::ObstacleArray> obs;
   dds::seq_resize(obs->obstacles, 2);
   obs->obstacles._buffer[0] = {0, 12, 8.1, 0, 0, 0.1};
@@ -70,6 +70,7 @@ Counts run_robot(std::uint32_t domain, std::int64_t telemetry_decimation) {
   for (int k = 0; k < 3000; ++k) {
     ps.pose.position.x = 0.007 * k;
     pose.write(ps);
+    dds::blocks::stamp_header(j->header, "");  // inside the stick's stamp window
     joy.write(j);
     if (k % 10 == 0) obstacles.write(obs);
     if (k == 500) written_at_start = telemetry_written();

@@ -226,6 +226,7 @@ dds::Sample<m::Joy> joy(std::vector<float> axes, std::vector<int> buttons = {}) 
   dds::seq_resize(j->buttons, static_cast<uint32_t>(buttons.size()));
   for (size_t i = 0; i < axes.size(); ++i) j->axes._buffer[i] = axes[i];
   for (size_t i = 0; i < buttons.size(); ++i) j->buttons._buffer[i] = buttons[i];
+  dds::blocks::stamp_header(j->header, "");  // the stick refuses a Joy stamped outside [-max_delay, +max_future]
   return j;
 }
 
@@ -293,8 +294,8 @@ TEST(DdsRemoteStick, LinkLossReleasesTheStickToItsTargetOrStops) {
     EXPECT_EQ(b.output("stop")[0], mode == "stop" ? 1.0 : 0.0);
     EXPECT_EQ(report_value(b.block(), "dds.joy.link_lost_events"), 1);
     // The link comes back: the operator's stick again.
-    ASSERT_TRUE(write_until(w, joy({0.2f, 0.3f}), b, [&] { return b.output("valid")[0] == 1.0; }, t));
-    EXPECT_FLOAT_EQ(b.output("stick")[0], 0.2f);
+    ASSERT_TRUE(write_until(w, joy({0.3f, 0.2f}), b, [&] { return b.output("valid")[0] == 1.0; }, t));
+    EXPECT_FLOAT_EQ(b.output("stick")[0], 0.2f);  // ROS layout: axes[1] is u
     EXPECT_EQ(b.output("stop")[0], 0.0);
   }
 }
@@ -410,7 +411,8 @@ TEST(DdsObstacleWriter, RoundTripWithMargin) {
 // ---- velocity command -----------------------------------------------------------------------------------------
 
 TEST(DdsCmdVelWriter, GateNonFiniteSaturationAndZeroAtTerminate) {
-  BlockHarness b("dds.cmd_vel_writer", params(112, "max_u: 1.0, max_r: 1.0, stop_width: 2"),
+  // No ramp here (max_du, max_dr 0): this test is about the gate; tests/deploy/stick_link_test.cpp tests the ramp.
+  BlockHarness b("dds.cmd_vel_writer", params(112, "max_u: 1.0, max_r: 1.0, max_du: 0, max_dr: 0, stop_width: 2"),
                  tick());
   const auto p = participant(112);  // keep it: the reader's entities would otherwise outlive the pool's entry
   Reader<m::Twist> r(*p, "cmd_vel");

@@ -1,7 +1,11 @@
 // dds.cmd_vel_reader: the base's side of the velocity command (geometry_msgs/Twist on rt/cmd_vel, or
 // TwistStamped), as a Husky driver sees it: used by graphs/deploy/sim_robot.yaml, the simulated robot. Like the
-// driver's command timeout, a command older than the deadline is replaced by zero.
+// driver's command timeout, a command older than the deadline is replaced by zero. A command beyond the robot's
+// own limits (the base's max_u, max_r: plant.base_limiter's 1 m/s, 2 rad/s by default) is rejected and counted,
+// never clamped: a command that large was not computed by the robot's controller (whose writer clamps to the same
+// limits), so it is a foreign or broken writer, and driving at the clamped limit on its behalf would obey it.
 
+#include "blocks/world/plant/base_limiter.h"
 #include "io/dds/blocks/endpoints.h"
 #include "runtime/registry.h"
 
@@ -77,12 +81,18 @@ BlockType cmd_vel_reader_type() {
   std::vector<ParamSpec> params = endpoint_params("cmd_vel", "default", "the base's velocity command");
   params.push_back(param::choice("message", "twist", {"twist", "twist_stamped"}, "Twist or TwistStamped"));
   params.push_back(deadline_param(0.5, "command timeout: an older command is replaced by zero (as the base does)"));
-  params.push_back(param::real("max_u", 5.0, "m/s", "|linear.x| beyond this is rejected").in(Interval::above(0)));
-  params.push_back(param::real("max_r", 5.0, "rad/s", "|angular.z| beyond this is rejected").in(Interval::above(0)));
+  const laws::BaseLimits base;  // the robot's own limits (plant.base_limiter's defaults, the Husky's base)
+  params.push_back(param::real("max_u", base.max_u, "m/s",
+                               "|linear.x| beyond this is rejected (counted, not clamped): the base's max speed")
+                       .in(Interval::above(0)));
+  params.push_back(param::real("max_r", base.max_r, "rad/s",
+                               "|angular.z| beyond this is rejected (counted, not clamped): the base's max yaw rate")
+                       .in(Interval::above(0)));
   return {"dds.cmd_vel_reader",
           "A base's velocity command input over DDS (Twist on rt/cmd_vel) with a command timeout.",
           "Takes the newest command at each hit without blocking; rejects (counts, holds the last valid) a command "
-          "with any non-finite component or |linear.x|, |angular.z| beyond the limits. u = [linear.x, angular.z] "
+          "with any non-finite component or |linear.x|, |angular.z| beyond the limits (the robot's own: the base's, "
+          "default 1 m/s and 2 rad/s; dds.cmd_vel_writer clamps to the same values, so its commands pass). u = [linear.x, angular.z] "
           "while a valid command is younger than the deadline, else zero (the base's command timeout).",
           std::move(params), factory_of<CmdVelReaderBlock>()};
 }

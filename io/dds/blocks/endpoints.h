@@ -50,6 +50,31 @@ class BlockReader {
       return false;
     }
   }
+  // Every sample since the last call (Reader::take_each), each handed to visit(const T&, const dds_sample_info_t&),
+  // which must not throw. Never blocks; a transport error is counted, not thrown.
+  template <class F>
+  bool poll_each(F&& visit, int max_batches, TakeAllInfo& info) noexcept {
+    if (!reader_) return false;
+    try {
+      info = reader_->take_each(visit, max_batches);
+      return true;
+    } catch (const std::exception&) {
+      ++errors_;
+      return false;
+    }
+  }
+  // Whether DDS still matches the writer with this publication handle (dds_sample_info_t::publication_handle).
+  // No allocation: the matched handles go into a fixed array (a reader with more than kMaxMatched writers is
+  // itself a sign of trouble; the handle is then looked for among the first kMaxMatched).
+  bool writer_matched(dds_instance_handle_t writer) const noexcept {
+    static constexpr std::size_t kMaxMatched = 64;
+    if (!reader_) return false;
+    dds_instance_handle_t handles[kMaxMatched];
+    const dds_return_t n = dds_get_matched_publications(reader_->handle(), handles, kMaxMatched);
+    for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < kMaxMatched; ++i)
+      if (handles[i] == writer) return true;
+    return false;
+  }
   std::uint64_t errors() const noexcept { return errors_; }
   ReaderStats stats() const noexcept { return reader_ ? reader_->stats() : ReaderStats{}; }
   Reader<T>* get() noexcept { return reader_ ? &*reader_ : nullptr; }

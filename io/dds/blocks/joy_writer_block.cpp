@@ -1,5 +1,6 @@
 // dds.joy_writer: the operator station's stick as sensor_msgs/Joy (rt/joy): axes[axis_u] = sign_u u_joy,
-// axes[axis_r] = sign_r r_joy, buttons from an optional input.
+// axes[axis_r] = sign_r r_joy, buttons from an optional input. The defaults are ROS joy's with teleop_twist_joy
+// (axes[1] forward, axes[0] yaw, +1 = forward and left), which dds.remote_stick reads by default.
 
 #include <algorithm>
 #include <cmath>
@@ -79,8 +80,10 @@ class JoyWriterBlock final : public Block {
 BlockType joy_writer_type() {
   std::vector<ParamSpec> params = endpoint_params("joy", "default", "the operator's stick (sensor_msgs/Joy)");
   params.push_back(param::integer("axes", 2, "length of Joy.axes").in(Interval::closed(1, 64)));
-  params.push_back(param::integer("axis_u", 0, "index of the pitch (surge) axis").in(Interval::closed(0, 63)));
-  params.push_back(param::integer("axis_r", 1, "index of the roll (yaw rate) axis").in(Interval::closed(0, 63)));
+  params.push_back(param::integer("axis_u", 1, "index of the pitch (surge) axis (ROS teleop_twist_joy: 1)")
+                       .in(Interval::closed(0, 63)));
+  params.push_back(param::integer("axis_r", 0, "index of the roll (yaw rate) axis (ROS teleop_twist_joy: 0)")
+                       .in(Interval::closed(0, 63)));
   params.push_back(param::real("sign_u", 1.0, "", "+1 or -1"));
   params.push_back(param::real("sign_r", 1.0, "", "+1 or -1"));
   params.push_back(param::integer("buttons", 1, "length of Joy.buttons (the width of the buttons input)")
@@ -88,7 +91,8 @@ BlockType joy_writer_type() {
   params.push_back(param::text("frame_id", "operator_stick", "header.frame_id"));
   return {"dds.joy_writer",
           "The operator's stick as sensor_msgs/Joy on rt/joy.",
-          "Each hit publishes axes (zeros but the two stick axes, clamped to [-1, 1] and signed) and buttons (1 where "
+          "Each hit publishes axes (zeros but the two stick axes, clamped to [-1, 1] and signed; by default ROS's "
+          "layout, axes[1] = u_joy forward, axes[0] = r_joy, +1 turning left) and buttons (1 where "
           "the input is non-zero), stamped with the ROS time. A non-finite stick is not sent (counted): the robot's "
           "link deadline then decides.",
           std::move(params), factory_of<JoyWriterBlock>()};
