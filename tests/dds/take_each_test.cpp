@@ -57,20 +57,25 @@ TEST(DdsTakeEach, SkipsAndCountsSamplesWithoutData) {
   Topic<m::Joy> topic(p, "trellis_test/take_each_lifecycle");
   Reader<m::Joy> r(topic, QosProfile::sensor_data().with_depth(100));  // 101 receive buffers per batch
   ASSERT_EQ(r.batch_capacity(), 101u);
-  {
-    Writer<m::Joy> w(topic);
-    ASSERT_TRUE(w.wait_for_readers(1, 2000ms));
-    for (int k = 0; k < 100; ++k) ASSERT_TRUE(w.write(joy(0.0f)));
-  }  // the writer goes away: the reader gets a sample without data (unregistered)
+  auto w = std::make_unique<Writer<m::Joy>>(topic);
+  ASSERT_TRUE(w->wait_for_readers(1, 2000ms));
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(w->write(joy(0.0f)));
   int visits = 0;
-  TakeAllInfo info;
+  auto count = [&](const m::Joy&, const dds_sample_info_t&) { ++visits; };
+  TakeAllInfo info = r.take_each(count, 1);
+  EXPECT_EQ(visits, 100) << "the history held all 100";
+  EXPECT_EQ(info.taken, 100u);
+  EXPECT_EQ(info.invalid, 0u);
+  // The writer goes away: with no data left to carry the instance's state, the reader gets a sample without data
+  // (unregistered), which is counted and never visited.
+  w.reset();
   ASSERT_TRUE(eventually([&] {
-    info = r.take_each([&](const m::Joy&, const dds_sample_info_t&) { ++visits; }, 1);
+    info = r.take_each(count, 1);
     return info.taken > 0;
   }));
-  EXPECT_EQ(visits, 100) << "the history held all 100";
-  EXPECT_GE(info.invalid, 1u) << "the writer's unregistration";
-  EXPECT_EQ(info.taken, static_cast<uint32_t>(visits) + info.invalid);
+  EXPECT_EQ(visits, 100);
+  EXPECT_GE(info.invalid, 1u);
+  EXPECT_EQ(info.taken, info.invalid);
 }
 
 TEST(DdsTakeEach, FullBatchesReportMoreWaiting) {
