@@ -42,3 +42,7 @@ if(TARGET trellis_dds_blocks)
     TRELLIS_MAKE_SECURITY="${PROJECT_SOURCE_DIR}/scripts/make-security.sh" TRELLIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(dds_security_launch_test trellis)
 endif()
+# Reader::take_each (the stick's take-all): order, writers, the batch bound, allocations. Its own binary (the
+# allocation counter replaces malloc); domain ids 217..219.
+trellis_test(dds_take_each_test SOURCES take_each_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/testing/alloc_counter.cpp
+             LIBS trellis_dds LABELS dds)
