@@ -13,6 +13,9 @@ set(_trellis_idl
   ${CMAKE_CURRENT_SOURCE_DIR}/idl/geometry_msgs.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/idl/nav_msgs.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/idl/sensor_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/tf2_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/rosgraph_msgs.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/rmw_dds_common.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/idl/trellis_msgs.idl)
 # DEPENDS (forwarded to idlc_generate_generic): every generated file depends on every IDL file, since they include
 # one another and idlc's custom commands only know their own input.
@@ -32,9 +35,17 @@ add_library(trellis_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2/sim_clock.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2/discovery_info.cpp)
 target_link_libraries(trellis_dds PUBLIC trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
 set_target_properties(trellis_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The validation of ROS 2 sensor messages and the planar laws of their readers (io/dds/ros2/sensor_checks.h):
+# pure, on top of the fail-safe verdicts and the WGS-84 geodesy shared with drivers.nmea_gnss (io/drivers).
+add_library(trellis_dds_ros2 STATIC ${CMAKE_CURRENT_SOURCE_DIR}/ros2/sensor_checks.cpp)
+target_link_libraries(trellis_dds_ros2 PUBLIC trellis_dds trellis_laws trellis_drivers PRIVATE trellis_warnings)
+set_target_properties(trellis_dds_ros2 PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Ping-pong latency between two processes on loopback (a benchmark, not a test): docs/dds.md.
 if(TRELLIS_BUILD_BENCH)
@@ -46,7 +57,8 @@ endif()
 # registrations are linked; the CLI links it when it exists (apps/trellis/CMakeLists.txt). docs/deploy.md.
 file(GLOB _trellis_dds_block_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 add_library(trellis_dds_blocks OBJECT ${_trellis_dds_block_sources})
-target_link_libraries(trellis_dds_blocks PUBLIC trellis_dds trellis_runtime trellis_laws PRIVATE trellis_warnings)
+target_link_libraries(trellis_dds_blocks PUBLIC trellis_dds trellis_dds_ros2 trellis_runtime trellis_laws
+                      PRIVATE trellis_warnings)
 # Lets code linked with the blocks (the CLI's `trellis launch`) know that DDS is built.
 target_compile_definitions(trellis_dds_blocks INTERFACE TRELLIS_HAVE_DDS_BLOCKS=1)
 

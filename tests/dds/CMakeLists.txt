@@ -7,6 +7,7 @@ find_package(CycloneDDS REQUIRED)   # imported targets are per directory; also b
 
 # ROS 2 look-alike types for the interoperability test (no XTypes type information, unbounded strings).
 idlc_generate(TARGET trellis_dds_test_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_like.idl
+              ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_graph_like.idl
               DEFAULT_EXTENSIBILITY final NO_TYPE_INFO)
 add_library(trellis_dds_test_types STATIC)
 target_link_libraries(trellis_dds_test_types PRIVATE trellis_dds_test_idl PUBLIC CycloneDDS::ddsc)
@@ -26,3 +27,7 @@ trellis_test(dds_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/
              LIBS trellis_dds LABELS dds)
 target_compile_definitions(dds_alloc_test PRIVATE TRELLIS_DDS_PEER="$<TARGET_FILE:trellis_dds_peer>")
 add_dependencies(dds_alloc_test trellis_dds_peer)
+
+# ROS 2 wire formats (XCDR1 bytes of the new ROS types against hand-computed ones) and ros_discovery_info read back
+# by a plain Cyclone reader without type information. Domain ids 220..224.
+trellis_test(dds_ros2_wire_test SOURCES ros2_wire_test.cpp LIBS trellis_dds trellis_dds_test_types LABELS dds)

@@ -7,6 +7,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "io/dds/ros2/sim_clock.h"
+
 namespace trellis::dds::blocks {
 namespace {
 
@@ -169,7 +171,8 @@ double monotonic_s() noexcept { return seconds_of(MonotonicClock::now()); }
 std::int64_t ros_now_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  // The bag's or simulator's time instead while a dds.clock_reader runs (io/dds/ros2/sim_clock.h).
+  return ros2::ros_time_ns(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
 }
 
 std::string metric_prefix(std::string_view ros_topic) {

@@ -58,7 +58,8 @@ std::string topic_of(const Params& p, const char* param = "topic");
 // a machine). Used for sample ages and deadlines; never for the graph's own time.
 double monotonic_s() noexcept;
 double seconds_of(MonotonicClock::time_point t) noexcept;
-// CLOCK_REALTIME in ns since the epoch: ROS time, for header stamps.
+// ROS time in ns since the epoch, for header stamps and delay checks: CLOCK_REALTIME, or the /clock time while a
+// dds.clock_reader runs (io/dds/ros2/sim_clock.h; 0 before its first sample).
 std::int64_t ros_now_ns() noexcept;
 
 // Metric names: "dds.<topic without rt/>.<what>", e.g. "dds.cmd_vel.stop_events".
