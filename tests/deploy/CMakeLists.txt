@@ -22,3 +22,5 @@ add_dependencies(deploy_graphs_test trellis)
 # Counts allocations per thread: its own binary (it replaces malloc for the whole process).
 trellis_test(deploy_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/dds/testing/alloc_counter.cpp
              LIBS trellis_dds_blocks trellis_driver_blocks trellis_blocks LABELS "deploy;dds")
+# The ROS 2 sensor readers, /clock and the node announcement (domain ids 224..229).
+trellis_test(deploy_ros2_readers_test SOURCES ros2_readers_test.cpp LIBS trellis_dds_blocks LABELS "deploy;dds")
