@@ -24,3 +24,5 @@ trellis_test(deploy_alloc_test SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/io/d
              LIBS trellis_dds_blocks trellis_driver_blocks trellis_blocks LABELS "deploy;dds")
 # The ROS 2 sensor readers, /clock and the node announcement (domain ids 224..229).
 trellis_test(deploy_ros2_readers_test SOURCES ros2_readers_test.cpp LIBS trellis_dds_blocks LABELS "deploy;dds")
+trellis_test(deploy_ros2_graph_test SOURCES ros2_graph_test.cpp LIBS trellis_dds_blocks trellis_driver_blocks trellis_blocks
+             LABELS deploy)
