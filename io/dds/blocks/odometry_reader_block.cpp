@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "io/dds/ros2/sensor_reader_block.h"
+#include "io/dds/blocks/sensor_reader.h"
 #include "runtime/registry.h"
 
 namespace trellis::dds::blocks {
