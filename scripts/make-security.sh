@@ -169,7 +169,7 @@ sign_document "$dir/enclaves/governance.xml" "$dir/enclaves/governance.p7s"
 # The topics each identity may publish and subscribe (DDS names). ros_discovery_info is ROS 2's node graph.
 # robot: the controller; reads the stick, the pose (PoseStamped or the ROS 2 sensor topics) and the obstacles.
 robot_pub="rt/cmd_vel rt/cmd_vel_stamped rt/trellis/force_feedback rt/trellis/telemetry ros_discovery_info"
-robot_sub="rt/joy rt/pose rt/odom rt/imu/data rt/gps/fix rt/tf rt/tf_static rt/clock rt/obstacles ros_discovery_info"
+robot_sub="rt/joy rt/pose rt/odom rt/imu/data rt/gps/fix rt/fix rt/odometry/filtered rt/tf rt/tf_static rt/clock rt/obstacles ros_discovery_info"
 # operator: writes the stick; reads the stick's feedback, the telemetry and the robot's pose.
 operator_pub="rt/joy ros_discovery_info"
 operator_sub="rt/trellis/force_feedback rt/trellis/telemetry rt/pose ros_discovery_info"
