@@ -139,6 +139,7 @@ TEST(CbfLaw, ActiveInputSetsBarrierRate) {
     Rng rng(24);
     CbfParams p;
     p.rate_fraction = beta;
+    p.surge_limit = 1e9;  // D7's law itself; D26's bound: SurgeStaysWithinTheBaseLimitWithTheLeastBarrierRateThere
     int active = 0;
     for (int i = 0; i < 3000 && active < 300; ++i) {
       const Scene s = random_scene(rng, i % 2 == 0);
@@ -451,6 +452,60 @@ TEST(CbfLaw, VanishingSurgeAuthorityIsBoundedAndContinuous) {
   const CbfOutput zero = cbf_avoidance(Pose2{0, 0, 0}, VelocityCommand{0.0, 0.0}, obs, p);
   EXPECT_EQ(zero.LgB0, 0.0);
   EXPECT_EQ(zero.u_o.u, 0.0);
+}
+
+// D26: near L_gB_0's floor a moving obstacle makes the surge of (32) tens of m/s (robust_exp2a run 47: 88 m/s).
+// Bounded, the surge of u_c + u_o stays within [min(-surge_limit, u_c.u), max(surge_limit, u_c.u)]; where the
+// unbounded law's surge lies inside, the two agree exactly; where it lies outside, the bounded one is the end of the
+// interval with the least B_dot (B_dot is linear in the surge), which is never above I (u_c alone).
+TEST(CbfLaw, SurgeStaysWithinTheBaseLimitWithTheLeastBarrierRateThere) {
+  CbfParams bounded;
+  bounded.K = 1.0;
+  bounded.C = 0.2;
+  CbfParams unbounded = bounded;
+  unbounded.surge_limit = 1e9;
+  Rng rng(26);
+  int clamped = 0, inside = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const Scene s = random_scene(rng, true);
+    const VelocityCommand u_c{rng.uniform(-1.5, 1.5), rng.uniform(-1, 1)};
+    const CbfOutput b = cbf_avoidance(s.pose, u_c, s.obstacles, bounded);
+    const CbfOutput f = cbf_avoidance(s.pose, u_c, s.obstacles, unbounded);
+    if (!b.active) continue;
+    const double lo = std::min(-bounded.surge_limit, u_c.u), hi = std::max(bounded.surge_limit, u_c.u);
+    const double u_b = u_c.u + b.u_o.u, u_f = u_c.u + f.u_o.u;
+    ASSERT_GE(u_b, lo - 1e-12);
+    ASSERT_LE(u_b, hi + 1e-12);
+    const BarrierState bs = barrier_state(s.pose, s.obstacles, bounded);
+    const double rate = barrier_rate(bs, VelocityCommand{u_b, 0.0});
+    if (u_f >= lo && u_f <= hi) {
+      ++inside;
+      ASSERT_EQ(b.u_o.u, f.u_o.u);
+      ASSERT_EQ(b.u_o.r, f.u_o.r);
+    } else {
+      ++clamped;
+      ASSERT_NEAR(u_b, u_f > hi ? hi : lo, 1e-12);
+      const double ends = std::min(barrier_rate(bs, VelocityCommand{lo, 0.0}), barrier_rate(bs, VelocityCommand{hi, 0.0}));
+      ASSERT_LE(rate, ends + 1e-9 * (1.0 + std::abs(ends)));
+    }
+    ASSERT_LE(rate, b.I + 1e-9 * (1.0 + std::abs(b.I)));
+  }
+  EXPECT_GT(clamped, 20);  // both cases are exercised
+  EXPECT_GT(inside, 20);
+
+  // The spike: an obstacle 0.9 m to the left closing in at 0.5 m/s, the robot nearly broadside to it
+  // (L_gB_0 = 1.5 lgb_floor). Unbounded, the surge is far beyond any base; bounded, it is the base's 1 m/s.
+  ObstacleSet obs;
+  obs.push(Obstacle{0.0, 0.9, 0.0, -0.5, 0.6});
+  const VelocityCommand u_c{0.5, 0.0};
+  const BarrierState at0 = barrier_state(Pose2{0, 0, 0}, obs, bounded);
+  const double psi = std::asin(1.5 * bounded.lgb_floor / at0.dB_dy);  // L0 = dB/dy sin(psi) (dB/dx = 0)
+  const CbfOutput spike = cbf_avoidance(Pose2{0, 0, psi}, u_c, obs, unbounded);
+  const CbfOutput fixed = cbf_avoidance(Pose2{0, 0, psi}, u_c, obs, bounded);
+  ASSERT_TRUE(spike.active);
+  EXPECT_NEAR(spike.LgB0, 1.5 * bounded.lgb_floor, 1e-9);
+  EXPECT_GT(std::abs(u_c.u + spike.u_o.u), 10.0) << "the scene no longer shows the spike";
+  EXPECT_NEAR(u_c.u + fixed.u_o.u, -bounded.surge_limit, 1e-12);  // L0 > 0: backing off lowers B_dot most
 }
 
 TEST(CbfLaw, FixedCapacity) {

@@ -15,6 +15,9 @@ const ParamTable<CbfParams>& CbfParams::param_table() {
                  "yaw-rate scale of the turning term, Eq. (32)"),
       real_field(&CbfParams::q_floor, "q_floor", "m^2", Interval::above(0), "floor on q_i inside a safe circle"),
       real_field(&CbfParams::lgb_floor, "lgb_floor", "1/m^3", Interval::above(0), "floor on |L_gB_0| in Eq. (32)"),
+      real_field(&CbfParams::surge_limit, "surge_limit", "m/s", Interval::above(0),
+                 "the surge of u_c + u_o is kept within +-surge_limit, or within u_c's own surge where that is larger "
+                 "(the robot base's max_u, D23; a huge value gives the unbounded law of D8; D26)"),
       real_field(&CbfParams::rate_fraction, "rate_fraction", "", Interval::closed(0, 1),
                  "B_dot = rate_fraction * J while active (0: the printed B_dot = 0)"),
       real_field(&CbfParams::dead_ahead_angle, "dead_ahead_angle", "rad", Interval::closed(0, 1.5707963267948966),
@@ -116,9 +119,22 @@ double recovery_surge(const Pose2& pose, const ObstacleSet& obstacles, const Bar
   return v_out * (dx * std::cos(pose.psi) + dy * std::sin(pose.psi)) / d;
 }
 
+// D26: the surge of u_c + u_o clamped to what the base executes, [-limit, limit], widened to include u_c's own surge
+// so that the clamp never takes away from u_c what the barrier did not ask for. B_dot = L0 u + obstacle_rate is
+// linear in the surge u, so when the clamp acts the target lies beyond the interval, no surge in it reaches the
+// target B_dot, and the endpoint towards the target is the surge in it with the least B_dot (<= I, as u_c is in it).
+double bounded_surge_correction(double u_c, double u_o, double limit) {
+  const double lo = std::min(-limit, u_c), hi = std::max(limit, u_c);
+  const double u = u_c + u_o;
+  if (u > hi) return hi - u_c;
+  if (u < lo) return lo - u_c;
+  return u_o;  // unchanged, bit for bit, where the law stays within the interval
+}
+
 }  // namespace
 
-// Eq. (32), erratum 3; surge part drives B_dot to rate_fraction * J (D7); D24 and D25 (docs/paper.md)
+// Eq. (32), erratum 3; surge part drives B_dot to rate_fraction * J (D7) within the base's surge (D26); D24 and D25
+// (docs/paper.md)
 CbfOutput cbf_avoidance(const Pose2& pose, const VelocityCommand& u_c, const ObstacleSet& obstacles,
                         const CbfParams& params) {
   const BarrierState b = barrier_state(pose, obstacles, params);
@@ -155,6 +171,7 @@ CbfOutput cbf_avoidance(const Pose2& pose, const VelocityCommand& u_c, const Obs
   } else {
     out.u_o.u = -out.I * inv + recovery_surge(pose, obstacles, b, params);
   }
+  out.u_o.u = bounded_surge_correction(u_c.u, out.u_o.u, params.surge_limit);  // D26
   // D24: while active the turning term takes precedence over a tracker yaw that opposes it, where the sum of the
   // two would leave the robot creeping. The share of that yaw taken out grows from 0 at activation (I = J, where
   // r_turn = 0 too, so the yaw stays continuous there) to all of it once I >= (1 + precedence_band) J, and from 0

@@ -63,6 +63,8 @@ struct CbfParams {
                            // barrier is evaluated at q_floor (no inf/NaN), see docs/paper.md.
   double lgb_floor = 1e-2; // floor on |L_gB_0| [1/m^3]: below it the surge authority of (32)
                            // fades linearly to zero instead of dividing by ~0, see docs/paper.md.
+  double surge_limit = 1.0;  // [m/s] D26: the surge of u_c + u_o is kept within +-surge_limit (the base's max_u,
+                             // D23) or within u_c's own surge where that is larger; 1e9: the unbounded law of D8
   double rate_fraction = 0.5;  // beta [-]: while active, u_o drives B_dot to beta J. beta = 0 is the
                                // printed (32) (B_dot = 0), which stops the robot dead at static obstacles and
                                // deadlocks against the tracking law; docs/paper.md.
@@ -151,6 +153,10 @@ struct CbfOutput {
 //     (q <= 0) u_o.u = -I n(L0) + v_out (h . n_out): the robot moves out along the nearest obstacle's outward
 //     normal n_out at v_out = min(recovery_speed, recovery_gain * depth) times (h . n_out)^2, h its heading.
 //     The surge is continuous across the circle and bounded there by |I| / lgb_floor + recovery_speed.
+// D26, last, in every case: u_o.u = clamp(u_c.u + u_o.u, min(-surge_limit, u_c.u), max(surge_limit, u_c.u)) - u_c.u,
+// the executable surge closest to the one above. B_dot is linear in the surge, so when the clamp acts no executable
+// surge reaches the target B_dot and the clamped one is the executable surge with the least B_dot; it never raises
+// B_dot above I (u_c alone). |u_o.u| <= surge_limit + |u_c.u|.
 // With yaw_precedence (D24): when u_c.r and r_turn have opposite signs, u_o.r = r_turn - w u_c.r with
 // w = min(1, (I - J) / (precedence_band J)) (1 when J = 0), so that once I >= (1 + precedence_band) J the yaw of
 // u_a = u_c + u_o is the turning term alone, and the yaw stays continuous at activation (w = r_turn = 0 at I = J);
