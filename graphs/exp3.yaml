@@ -32,6 +32,9 @@ blocks:
       reference.file: orchards/serpentine_exp1.csv
       time_scale.enabled: false
       nmpc.enforce_time_budget: false
+      nmpc.base_hold: true           # the base's 0.1 s hold and rate limits in the model (docs/nmpc.md, 2)
+      nmpc.max_du: 3.0
+      nmpc.max_dr: 6.0
   tracker_nmpc10:
     include: subsystems/nmpc_tracker.yaml
     params:
@@ -39,6 +42,9 @@ blocks:
       time_scale.enabled: false
       nmpc.sample_time: 0.1          # called at 10 Hz (the block's rate); the prediction grid stays T_s = 0.1 s
       nmpc.enforce_time_budget: false
+      nmpc.base_hold: true
+      nmpc.max_du: 3.0
+      nmpc.max_dr: 6.0
       nmpc.metrics_prefix: paper_rate_
   tracking_nmpc:
     type: monitor.tracking_error

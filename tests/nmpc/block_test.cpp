@@ -242,14 +242,15 @@ TEST(NmpcBlock, StaticAndMovingObstaclesKeepTheirClearanceInClosedLoop) {
   RecordProperty("min_distance_m", std::to_string(closest));
 }
 
-// The warm start and the previous input are declared discrete state (runtime/block.h's contract): output() from
+// The warm start (inputs and the obstacle rows' multipliers) and the previous input are declared discrete state
+// (runtime/block.h's contract): output() from
 // the same state and inputs gives the same command, however often it is called and whatever ran in between.
 TEST(NmpcBlock, OutputIsAFunctionOfInputsAndDeclaredState) {
   const std::vector<double> cone = {5.0, 0.45, 0, 0, 0.6};
   Loop loop(kLine, det("{}"), cone, {0.0, 0.0, 0.0});
   for (int k = 0; k < 300; ++k) loop.tick(k * loop.dt, k);  // near the cone: the warm start matters
   BlockHarness& nmpc = loop.nmpc;
-  ASSERT_EQ(nmpc.declarations().discrete_states(), 4 + 2 * kN);
+  ASSERT_EQ(nmpc.declarations().discrete_states(), 4 + 2 * kN + kN * nmpc::Params{}.max_obstacles);
   const double t = 300 * loop.dt;
   loop.reference.set_input("h", {t});
   loop.reference.step(t, 300);
@@ -417,7 +418,7 @@ TEST(NmpcBlock, ChecksWidthsAndTheRate) {
   }
 }
 
-// The block declares the solver's fields as the solver does (nmpc::param_specs()), plus its own three.
+// The block declares the solver's fields as the solver does (nmpc::param_specs()), plus its own four.
 TEST(NmpcBlock, DeclaresTheSolversFieldsAsTheSolverDoes) {
   const BlockType* type = Registry::global().find("control.nmpc");
   ASSERT_NE(type, nullptr);
@@ -428,7 +429,7 @@ TEST(NmpcBlock, DeclaresTheSolversFieldsAsTheSolverDoes) {
     EXPECT_EQ(it->describe_expected(), spec.describe_expected()) << spec.name;
     EXPECT_EQ(it->default_value, spec.default_value) << spec.name;
   }
-  EXPECT_EQ(type->params.size(), nmpc::param_specs().size() + 3);
+  EXPECT_EQ(type->params.size(), nmpc::param_specs().size() + 4);
 }
 
 TEST(NmpcBlock, InvalidParametersNameTheField) {

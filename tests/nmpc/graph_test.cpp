@@ -161,9 +161,9 @@ TEST(NmpcGraphs, TheSharedControllerIsSwappedByOneIncludeLine) {
 // line (its safe circle covers the line). Measured with the velocities zeroed in control.nmpc (no prediction):
 // the robot enters the safe circle by 4.1 cm and swings 3.7 m off the line; with the prediction -0.3 cm (the
 // constraint holds at the 0.1 s knots only) and 1.76 m.
-// The base limiter runs here at the controller's 100 Hz: at the Husky's 10 Hz base rate (the example's default,
-// docs/paper.md D23) the NMPC, whose model executes each command at once, enters the circle by 4.9 cm with one
-// solver failure (docs/nmpc.md, "The base's limits"): an open defect of the NMPC, not of the prediction.
+// The base runs at the Husky's 10 Hz (the example's default, docs/paper.md D23), and the NMPC models it
+// (base_hold, max_du, max_dr; docs/nmpc.md, 2): without that model the NMPC, which executes each command at once
+// in its prediction, entered the circle by 4.9 cm with one solver failure.
 TEST(NmpcGraphs, TheSharedControllerPredictsMovingObstacles) {
   std::string yaml = read("graphs/examples/shared_control_line.yaml");
   auto replace = [&](const std::string& from, const std::string& to) {
@@ -177,7 +177,8 @@ TEST(NmpcGraphs, TheSharedControllerPredictsMovingObstacles) {
   replace("  - obstacles.y -> controller.obstacles", "  - obstacles.obstacles -> controller.obstacles");
   const MetricsReport m = run_text(yaml, "moving", "graphs/examples",
                                    {"controller/tracker/nmpc.enforce_time_budget=false", "clock.duration=50",
-                                    "base_limiter.sample_time=0.01"});
+                                    "controller/tracker/nmpc.base_hold=true", "controller/tracker/nmpc.max_du=3",
+                                    "controller/tracker/nmpc.max_dr=6"});
   EXPECT_EQ(std::get<std::string>(*m.find("status")), "completed");
   EXPECT_EQ(metric(m, "solver_failures"), 0.0);
   EXPECT_GT(metric(m, "nmpc_calls_with_obstacle_rows"), 0.0);

@@ -201,6 +201,65 @@ TEST_P(NmpcOcpDerivatives, GradientJacobianAndSensitivitiesMatchCentralDifferenc
 
 INSTANTIATE_TEST_SUITE_P(Horizons, NmpcOcpDerivatives, ::testing::Values(1, 5, 15));
 
+// base_hold's lead interval: the closed-form arc equals a fine RK4 integration of (1)-(3), for turning and
+// straight inputs, and is the identity at tau = 0.
+TEST(NmpcModel, HeldCommandArcEqualsFineIntegration) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Vector3d x(3 * uni(rng), 3 * uni(rng), 3 * uni(rng));
+    const Eigen::Vector2d u(uni(rng), trial % 5 == 0 ? 0.0 : 2 * uni(rng));
+    const double tau = 0.1 * std::abs(uni(rng));
+    const UnicycleRk4 fine(tau, 200);
+    const Eigen::Vector3d expected = fine.step(x, u);
+    const Eigen::Vector3d got = UnicycleRk4::held(x, u, tau);
+    EXPECT_LT((got - expected).norm(), 1e-12) << trial;
+    EXPECT_EQ(UnicycleRk4::held(x, u, 0.0), x);
+  }
+}
+
+// The base's rate rows (max_du, max_dr): after the obstacle rows, 2 per stage and axis, the values
+// max_d T_s -+ (v_k - v_{k-1}) with v_{-1} = u_prev, and their constant Jacobian, checked entry by entry.
+TEST(NmpcOcp, RateRowsLimitTheChangeBetweenStages) {
+  Params p;
+  p.max_obstacles = 2;
+  p.max_du = 3.0;
+  p.max_dr = 6.0;
+  std::mt19937 rng(6);
+  CondensedOcp ocp(p);
+  const int N = p.horizon;
+  for (int trial = 0; trial < 10; ++trial) {
+    Problem pb = random_problem(p, rng, 2);
+    ocp.set_problem(pb);
+    const Eigen::VectorXd U = random_inputs(p, rng);
+    ocp.linearize(U);
+    const int m_obs = ocp.num_obstacle_constraints();
+    ASSERT_EQ(ocp.num_constraints(), m_obs + 4 * N);  // both axes can bind: 2 u_max > 0.3, 2 r_max > 0.6
+    double violation = 0.0;
+    int i = m_obs;
+    for (int a = 0; a < 2; ++a) {
+      const double limit = (a == 0 ? p.max_du : p.max_dr) * p.sample_time;
+      for (int k = 0; k < N; ++k) {
+        const double change = U(2 * k + a) - (k == 0 ? pb.u_prev(a) : U(2 * (k - 1) + a));
+        for (const double side : {-1.0, 1.0}) {
+          EXPECT_NEAR(ocp.constraints()(i), limit + side * change, 1e-15);
+          violation += std::max(0.0, -(limit + side * change));
+          Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(2 * N);
+          row(2 * k + a) = side;
+          if (k > 0) row(2 * (k - 1) + a) = -side;
+          EXPECT_EQ(ocp.jacobian().row(i), row) << "row " << i;
+          ++i;
+        }
+      }
+    }
+    // The merit's penalty covers them like the obstacle rows.
+    double obstacle_violation = 0.0;
+    for (int r = 0; r < m_obs; ++r) obstacle_violation += std::max(0.0, -ocp.constraints()(r));
+    EXPECT_NEAR(ocp.penalty_term(), p.obstacle_penalty * (obstacle_violation + violation),
+                1e-9 * (1.0 + ocp.penalty_term()));
+  }
+}
+
 TEST(NmpcOcp, CostAndConstraintsEqualTheTextbookReference) {
   Params p;
   p.max_obstacles = 4;

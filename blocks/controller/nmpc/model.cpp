@@ -93,4 +93,14 @@ Eigen::Matrix3d UnicycleRk4::state_jacobian(const IntervalJacobians& jac) {
   return A;
 }
 
+// Eqs. (1)-(3) integrated in closed form: psi(t) = psi + r t, x(t) = x + u (sin psi(t) - sin psi) / r,
+// y(t) = y - u (cos psi(t) - cos psi) / r; written with sin(r t / 2) / (r / 2) so that r -> 0 is the line.
+Eigen::Vector3d UnicycleRk4::held(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double tau) {
+  const double half = 0.5 * u(1) * tau;
+  const double chord = std::abs(half) < 1e-9 ? tau : tau * std::sin(half) / half;  // |p(t) - p| / u
+  const double mid = x(2) + half;                                               // the chord's direction
+  return Eigen::Vector3d(x(0) + u(0) * chord * std::cos(mid), x(1) + u(0) * chord * std::sin(mid),
+                         x(2) + u(1) * tau);
+}
+
 }  // namespace trellis::nmpc

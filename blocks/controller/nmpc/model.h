@@ -38,6 +38,9 @@ class UnicycleRk4 {
 
   // Full Jacobian d x+ / d x (3x3), assembled from IntervalJacobians.
   static Eigen::Matrix3d state_jacobian(const IntervalJacobians& jac);
+  // The exact solution of (1)-(3) after tau >= 0 under the constant input u: an arc of radius u / r (a straight
+  // line for r = 0). The state the robot reaches while its base still holds a command the solver cannot change.
+  static Eigen::Vector3d held(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double tau);
 
  private:
   double ts_;

@@ -33,6 +33,9 @@ namespace {
 
 constexpr int kMaxSlots = 64;  // obstacle slots the block reads (5 values each); the nearest max_obstacles are used
 
+// The smallest d in (-pi, pi] with d = b - a modulo 2 pi.
+double angle_difference(double b, double a) { return std::remainder(b - a, 2.0 * M_PI); }
+
 double thread_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -65,7 +68,8 @@ class NmpcBlock final : public Block {
       : params_(params_of(p)),
         budget_us_(1e6 * p.real("time_budget")),
         prefix_(p.text("metrics_prefix")),
-        capacity_(static_cast<std::size_t>(p.integer("timing_capacity"))) {
+        capacity_(static_cast<std::size_t>(p.integer("timing_capacity"))),
+        base_hold_(p.boolean("base_hold")) {
     problem_ = std::make_unique<nmpc::Problem>();
     wall_us_.assign(capacity_, 0.0f);
     cpu_us_.assign(capacity_, 0.0f);
@@ -85,7 +89,7 @@ class NmpcBlock final : public Block {
     iterations_ = d.output("iterations", 2, "[SQP iterations (QPs solved), interior-point iterations] of the call");
     constraints_ = d.output("constraints", 1, "obstacle constraint rows in the QP (after reachability pruning)");
     plan_ = d.output("plan", 2 * (N + 1), "predicted positions [x_0, y_0, ..., x_N, y_N] of the applied plan (m)");
-    d.discrete_states(kWarmStartInputs + 2 * N);
+    d.discrete_states(kWarmStartInputs + 2 * N + N * params_.max_obstacles);
     // No sample time of its own: it inherits the controller's rate (100 Hz in the subsystems), or takes
     // `sample_time: 0.1` for the paper's 10 Hz. The warm-start shift is that period (Params::call_period).
   }
@@ -108,6 +112,15 @@ class NmpcBlock final : public Block {
                                   std::to_string(expected) + " = 1 + 5 (N + 1) for horizon N = " +
                                   std::to_string(params_.horizon) +
                                   " (set reference.waypoints_horizon's 'horizon' to the NMPC's)");
+    }
+    if (base_hold_) {
+      const double per_stage = params_.sample_time / period;
+      if (std::abs(per_stage - std::round(per_stage)) > 1e-9 * per_stage) {
+        throw std::invalid_argument("control.nmpc with base_hold runs every " + std::to_string(period) +
+                                    " s, which does not divide its stage_period " +
+                                    std::to_string(params_.sample_time) +
+                                    " s (the base's update period): call it at the base's rate or a multiple of it");
+      }
     }
     if ((width(obstacles_) % 5 != 0 || width(obstacles_) > 5 * kMaxSlots)) {
       throw std::invalid_argument("input 'obstacles' is " + std::to_string(width(obstacles_)) +
@@ -137,25 +150,29 @@ class NmpcBlock final : public Block {
     out(plan_).setZero();
   }
 
-  void output(const Tick&) override {
+  void output(const Tick& tick) override {
     nmpc::Problem& pb = *problem_;
     const int N = params_.horizon;
     const auto xd = discrete_state();
-    solver_->restore_warm_start(xd[kHasPlan] != 0.0, xd[kPlanAge], xd.tail(2 * N));
-    pb.x0 = in<3>(pose_);
+    solver_->restore_warm_start(xd[kHasPlan] != 0.0, xd[kPlanAge], xd.segment(kWarmStartInputs, 2 * N));
+    solver_->restore_multipliers(xd.tail(N * params_.max_obstacles));
+    // base_hold: the base executes the command it took at its last update (u_prev here) until its next one, tau
+    // from now, whatever this call outputs; the plan starts there, on the base's grid (docs/nmpc.md, 2).
+    const double tau = base_hold_ ? time_to_base_update(tick.t) : 0.0;
+    if (base_hold_) {
+      const double moved = tick.t + tau - (tick.t - sample_period() + time_to_base_update(tick.t - sample_period()));
+      solver_->set_warm_start_shift(std::round(moved / params_.sample_time));
+    }
     pb.u_prev = xd.head<2>();
+    pb.x0 = tau > 0.0 ? nmpc::UnicycleRk4::held(in<3>(pose_), pb.u_prev, tau) : Eigen::Vector3d(in<3>(pose_));
     const auto w = in(window_);
     // A window built for another T_s is a configuration error that only shows at run time: it makes the
     // reference invalid, so the solver reports invalid_input and falls back (counted), instead of tracking a
     // reference at the wrong times.
     const bool spacing_ok = std::abs(w[0] - params_.sample_time) <= 1e-9 * params_.sample_time;
-    for (int k = 0; k <= N; ++k) {
-      const double* s = w.data() + 1 + 5 * k;
-      pb.x_ref[k] = Eigen::Vector3d(s[0], s[1], s[2]);
-      pb.u_ref[k] = Eigen::Vector2d(s[3], s[4]);
-    }
+    fill_reference(pb, w.data() + 1, tau / params_.sample_time);
     if (!spacing_ok) pb.x_ref[N](0) = std::numeric_limits<double>::quiet_NaN();
-    fill_obstacles(pb);
+    fill_obstacles(pb, tau);
 
     const double cpu0 = thread_cpu_seconds();
     const nmpc::Result r = solver_->solve(pb);
@@ -176,12 +193,23 @@ class NmpcBlock final : public Block {
   }
 
   // The solve of this tick's output() left its plan in the solver; keep it, and the applied input, as state.
-  void update(const Tick&) override {
+  // With base_hold, u_prev is the base's held command: it changes only at the base's updates, there by this
+  // call's output within the base's rate limits.
+  void update(const Tick& tick) override {
     auto xd = discrete_state();
-    xd.head<2>() = out<2>(u_);
+    if (!base_hold_) {
+      xd.head<2>() = out<2>(u_);
+    } else if (time_to_base_update(tick.t) == 0.0) {
+      const double limit[2] = {params_.max_du * params_.sample_time, params_.max_dr * params_.sample_time};
+      for (int a = 0; a < 2; ++a) {
+        const double change = out<2>(u_)[a] - xd[a];
+        xd[a] += limit[a] > 0.0 ? std::clamp(change, -limit[a], limit[a]) : change;
+      }
+    }
     xd[kHasPlan] = solver_->has_previous_solution() ? 1.0 : 0.0;
     xd[kPlanAge] = solver_->plan_age();
-    xd.tail(2 * params_.horizon) = solver_->previous_inputs();
+    xd.segment(kWarmStartInputs, 2 * params_.horizon) = solver_->previous_inputs();
+    xd.tail(params_.horizon * params_.max_obstacles) = solver_->previous_multipliers().head(params_.horizon * params_.max_obstacles);
   }
 
   void report(MetricsReport& m) const override {
@@ -231,9 +259,37 @@ class NmpcBlock final : public Block {
   }
 
  private:
+  // Time from t to the base's next update [s], 0 at an update: the base updates at multiples of stage_period.
+  double time_to_base_update(double t) const {
+    const double ts = params_.sample_time;
+    const double tau = std::ceil(t / ts - 1e-6) * ts - t;
+    return tau > 1e-9 * ts ? tau : 0.0;
+  }
+
+  // The reference at t + (k + shift) T_s from the window's stages k = 0..N (s: stage 0's [x_d, y_d, psi_d, u_d,
+  // r_d]), linear between stages (the heading along the shorter way) and extrapolated from the last two beyond N.
+  void fill_reference(nmpc::Problem& pb, const double* s, double shift) const {
+    const int N = params_.horizon;
+    for (int k = 0; k <= N; ++k) {
+      const double* p = s + 5 * k;
+      if (shift == 0.0) {
+        pb.x_ref[k] = Eigen::Vector3d(p[0], p[1], p[2]);
+        pb.u_ref[k] = Eigen::Vector2d(p[3], p[4]);
+        continue;
+      }
+      const int a = std::min(k, N - 1);
+      const double g = k + shift - a;  // in (0, 1) inside the window, > 1 past its end
+      p = s + 5 * a;
+      const double* q = p + 5;
+      pb.x_ref[k] = Eigen::Vector3d(p[0] + g * (q[0] - p[0]), p[1] + g * (q[1] - p[1]),
+                                    p[2] + g * angle_difference(q[2], p[2]));
+      pb.u_ref[k] = Eigen::Vector2d(p[3] + g * (q[3] - p[3]), p[4] + g * (q[4] - p[4]));
+    }
+  }
+
   // The present slots (r_safe > 0, or not a number: an unknown obstacle is kept, its NaN makes the solver stop),
-  // the nearest max_obstacles of them, predicted with constant velocity at t + k T_s.
-  void fill_obstacles(nmpc::Problem& pb) {
+  // the nearest max_obstacles of them, predicted with constant velocity at t + lead + k T_s.
+  void fill_obstacles(nmpc::Problem& pb, double lead) {
     int n = 0;
     {
       const auto o = in(obstacles_);
@@ -254,7 +310,7 @@ class NmpcBlock final : public Block {
       }
       for (int j = 0; j < keep; ++j) {
         const double* s = o.data() + 5 * candidates_[j].slot;
-        positions_[j] = Eigen::Vector2d(s[0], s[1]);
+        positions_[j] = Eigen::Vector2d(s[0] + lead * s[2], s[1] + lead * s[3]);
         velocities_[j] = std::isfinite(s[4]) ? Eigen::Vector2d(s[2], s[3])
                                              : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
       }
@@ -289,7 +345,8 @@ class NmpcBlock final : public Block {
     int slot;
   };
 
-  // Discrete state: [u_prev (2), has_plan, plan_age (s), previous plan's inputs (2N)].
+  // Discrete state: [u_prev (2), has_plan, plan_age (s), previous plan's inputs (2N), the obstacle rows' previous
+  // multipliers (N max_obstacles, Solver::previous_multipliers())].
   static constexpr int kHasPlan = 2, kPlanAge = 3, kWarmStartInputs = 4;
 
   nmpc::Params params_;
@@ -301,6 +358,7 @@ class NmpcBlock final : public Block {
   double budget_us_;
   std::string prefix_;
   std::size_t capacity_;
+  bool base_hold_;
   std::vector<float> wall_us_, cpu_us_;
   std::vector<std::uint8_t> rows_;
   long long calls_ = 0, sum_sqp_ = 0, sum_qp_ = 0;
@@ -318,6 +376,12 @@ BlockType nmpc_type() {
       "enforce_time_budget", true,
       "true: the solver stops at time_budget (real time; a timeout depends on the machine's load, so logs may differ "
       "between runs); false: no wall-clock cap, only the iteration caps (simulation: byte-identical logs)"));
+  params.push_back(param::boolean(
+      "base_hold", false,
+      "model the robot base's hold: the base takes the command at its updates, every stage_period from t = 0, and "
+      "holds it until the next (the Husky: 0.1 s, docs/paper.md D23). The plan then starts at the next update from "
+      "the state the held command reaches, on the base's grid, and u_{-1} is the held command (with max_du, max_dr "
+      "the base's rate limits between updates). false: the plan starts now (the printed (44))"));
   params.push_back(param::integer("timing_capacity", 100000,
                                   "per-call solve times kept for the medians of metrics.json (preallocated; beyond it "
                                   "the most recent calls are kept)")

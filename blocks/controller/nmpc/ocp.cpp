@@ -4,13 +4,22 @@
 #include <cmath>
 
 namespace trellis::nmpc {
+namespace {
+
+// 1 if |v_k - v_{k-1}| <= max_d T_s can be violated by inputs within |v| <= bound (else the row is dropped).
+int rate_row_binds(double max_d, double bound, double ts) { return max_d > 0.0 && 2.0 * bound > max_d * ts ? 1 : 0; }
+
+}  // namespace
 
 CondensedOcp::CondensedOcp(const Params& params)
     : p_(params),
       model_(params.sample_time, params.substeps),
       N_(params.horizon),
       n_(2 * params.horizon),
-      m_max_(params.horizon * params.max_obstacles) {
+      rate_axes_{rate_row_binds(params.max_du, params.u_max, params.sample_time),
+                 rate_row_binds(params.max_dr, params.r_max, params.sample_time)},
+      m_rate_(2 * params.horizon * (rate_axes_[0] + rate_axes_[1])),
+      m_max_(params.horizon * params.max_obstacles + m_rate_) {
   x0_.setZero();
   x_ref_.setZero(3, N_ + 1);
   u_ref_.setZero(2, N_);
@@ -68,6 +77,8 @@ void CondensedOcp::set_problem(const Problem& problem) {
       }
     }
   }
+  m_obs_ = m_;
+  m_ += m_rate_;
 }
 
 void CondensedOcp::set_row_multipliers(const Eigen::Ref<const Eigen::VectorXd>& multipliers) {
@@ -147,7 +158,7 @@ void CondensedOcp::add_residual_curvature(const Eigen::VectorXd& U) {
   psi_coef_.setZero();
   const double ts = p_.sample_time;
   Eigen::Vector2d lambda = Eigen::Vector2d::Zero();
-  int row = m_ - 1;  // rows are stage-major
+  int row = m_obs_ - 1;  // obstacle rows are stage-major (the rate rows are linear: no curvature)
   for (int k = N_ - 1; k >= 0; --k) {
     lambda += res_.segment<2>(3 * k);  // dl_{k+1}/dp_{k+1} = 2 (w_x e_x, w_y e_y)
     for (; row >= 0 && list_[static_cast<std::size_t>(row)].stage == k + 1; --row) {
@@ -225,7 +236,7 @@ void CondensedOcp::constraint_terms(bool derivatives) {
   const double r2 = p_.r_safe * p_.r_safe;
   double viol_sum = 0.0;
   double max_def = 0.0;
-  for (int i = 0; i < m_; ++i) {
+  for (int i = 0; i < m_obs_; ++i) {
     const int k = list_[static_cast<std::size_t>(i)].stage;
     const Eigen::Vector2d d = X_.col(k).head<2>() - obs_.col(i);
     const double d2 = d.squaredNorm();
@@ -244,10 +255,35 @@ void CondensedOcp::constraint_terms(bool derivatives) {
   max_violation_ = max_def;
 }
 
+void CondensedOcp::rate_terms(const Eigen::VectorXd& U, bool derivatives) {
+  const double limits[2] = {p_.max_du * p_.sample_time, p_.max_dr * p_.sample_time};
+  double viol_sum = 0.0;
+  int i = m_obs_;
+  for (int a = 0; a < 2; ++a) {
+    if (rate_axes_[a] == 0) continue;
+    for (int k = 0; k < N_; ++k) {
+      const double prev = (k == 0) ? u_prev_(a) : U(2 * (k - 1) + a);
+      const double change = U(2 * k + a) - prev;
+      for (const double side : {-1.0, 1.0}) {  // limit - change >= 0, limit + change >= 0
+        c_(i) = limits[a] + side * change;
+        if (c_(i) < 0.0) viol_sum -= c_(i);
+        if (derivatives) {
+          jac_.row(i).setZero();
+          jac_(i, 2 * k + a) = side;
+          if (k > 0) jac_(i, 2 * (k - 1) + a) = -side;
+        }
+        ++i;
+      }
+    }
+  }
+  penalty_term_ += p_.obstacle_penalty * viol_sum;
+}
+
 double CondensedOcp::evaluate(const Eigen::VectorXd& U) {
   rollout_cost(U, false);
   input_terms(U, false);
   constraint_terms(false);
+  rate_terms(U, false);
   return merit();
 }
 
@@ -255,6 +291,7 @@ double CondensedOcp::linearize(const Eigen::VectorXd& U) {
   rollout_cost(U, true);
   input_terms(U, true);
   constraint_terms(true);
+  rate_terms(U, true);
   add_residual_curvature(U);  // after the gradient is complete: it tells which bounds hold
   return merit();
 }

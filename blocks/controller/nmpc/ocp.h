@@ -5,12 +5,15 @@
 //        + sum_{k=0..N-1} w_u (u_k - u_d,k)^2 + w_r (r_k - r_d,k)^2 + w_s ||u_k - u_{k-1}||^2,  u_{-1} = u_prev
 //   c_i(U) = ||p_k(U) - p_o,k,j||^2 - r_safe^2 >= 0   for the listed (stage k in 1..N, obstacle j) pairs
 //   |u_k| <= u_max, |r_k| <= r_max
+//   max_du T_s -+ (u_k - u_{k-1}) >= 0, max_dr T_s -+ (r_k - r_{k-1}) >= 0   (the base's rate limits, if set)
 //
 // with x_k(U) the RK4 rollout from x_0. The heading term is the squared chord between the unit heading vectors,
 // (cos psi - cos psi_d)^2 + (sin psi - sin psi_d)^2 = 4 sin^2(e/2): smooth, 2 pi-periodic, = e^2 + O(e^4).
 // Constraint pairs are kept only if the obstacle is reachable: ||p_0 - p_o,k,j|| < r_safe + k T_s u_max. A dropped
 // pair is strictly satisfied by every U within the bounds (||p_k - p_0|| <= k T_s u_max for RK4), so dropping it
-// changes nothing. The merit (and soft objective) is phi(U) = J(U) + penalty * sum_i max(0, -c_i(U)).
+// changes nothing. The rate rows follow the obstacle rows, k = 0..N-1, on an axis only if its limit can bind
+// (2 bound > max_d T_s). The merit (and soft objective) is phi(U) = J(U) + penalty * sum_i max(0, -c_i(U)) over
+// all rows.
 
 #include <cstddef>
 #include <vector>
@@ -35,7 +38,7 @@ class CondensedOcp {
 
   int horizon() const { return N_; }
   int num_inputs() const { return n_; }
-  int max_constraints() const { return m_max_; }
+  int max_constraints() const { return m_max_; }  // obstacle and rate rows
   const Params& params() const { return p_; }
   const UnicycleRk4& model() const { return model_; }
 
@@ -66,9 +69,11 @@ class CondensedOcp {
   const Eigen::MatrixXd& hessian() const { return hess_; }
   double curvature_weight() const { return theta_; }
   static constexpr double kHessianMargin = 1e-2;
-  int num_constraints() const { return m_; }
+  int num_constraints() const { return m_; }  // all rows: the obstacle rows first, then the rate rows
+  int num_obstacle_constraints() const { return m_obs_; }
   auto constraints() const { return c_.head(m_); }
   auto jacobian() const { return jac_.topRows(m_); }
+  // The obstacle row i < num_obstacle_constraints().
   const ObstacleConstraint& constraint(int i) const { return list_[static_cast<std::size_t>(i)]; }
 
   const Eigen::Matrix3Xd& states() const { return X_; }  // 3 x (N+1), column k = x_k
@@ -79,13 +84,18 @@ class CondensedOcp {
   void rollout_cost(const Eigen::VectorXd& U, bool derivatives);
   void input_terms(const Eigen::VectorXd& U, bool derivatives);
   void constraint_terms(bool derivatives);
+  // The rate rows after the obstacle rows (their Jacobian is constant: +-1 at u_k and u_{k-1}).
+  void rate_terms(const Eigen::VectorXd& U, bool derivatives);
   // Adds theta C to hess_ (the Gauss-Newton Hessian on entry), theta as documented at hessian().
   void add_residual_curvature(const Eigen::VectorXd& U);
 
   Params p_;
   UnicycleRk4 model_;
-  int N_, n_, m_max_;
-  int m_ = 0;
+  int N_, n_;
+  int rate_axes_[2] = {0, 0};  // 1 if the rate limit of u (0), r (1) can bind: 2 bound > max_d T_s
+  int m_rate_;                 // 2 N per such axis
+  int m_max_;
+  int m_obs_ = 0, m_ = 0;
 
   // Problem data.
   Eigen::Vector3d x0_;

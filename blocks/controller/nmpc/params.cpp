@@ -41,6 +41,16 @@ const std::vector<Field>& fields() {
       {"u_max", &Params::u_max, param::real("u_max", d.u_max, "m/s", "|u| bound (Table II)").in(Interval::above(0.0))},
       {"r_max", &Params::r_max,
        param::real("r_max", d.r_max, "rad/s", "|r| bound (Table II)").in(Interval::above(0.0))},
+      {"max_du", &Params::max_du,
+       param::real("max_du", d.max_du, "m/s^2",
+                   "the base's surge acceleration limit: |u_k - u_{k-1}| <= max_du T_s, soft (0: none, the printed "
+                   "(44); the Husky's base: 3)")
+           .in(nonneg)},
+      {"max_dr", &Params::max_dr,
+       param::real("max_dr", d.max_dr, "rad/s^2",
+                   "the base's yaw acceleration limit: |r_k - r_{k-1}| <= max_dr T_s, soft (0: none; the Husky's "
+                   "base: 6)")
+           .in(nonneg)},
       {"r_safe", &Params::r_safe,
        param::real("r_safe", d.r_safe, "m",
                    "safe radius of (46) for every obstacle (Table II); the slots' own r_safe only says present")

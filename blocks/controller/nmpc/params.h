@@ -45,6 +45,12 @@ struct Params {
   double u_max = 1.0;  // [m/s]
   double r_max = 0.5;  // [rad/s]
 
+  // Rate limits of the robot base (not in the paper; docs/nmpc.md, 2): |u_k - u_{k-1}| <= max_du T_s and
+  // |r_k - r_{k-1}| <= max_dr T_s, u_{-1} = u_prev, as soft rows with the same exact L1 penalty. 0: none (the
+  // printed (44)). The Husky's base: 3 m/s^2, 6 rad/s^2 (docs/paper.md D23).
+  double max_du = 0.0;  // [m/s^2]
+  double max_dr = 0.0;  // [rad/s^2]
+
   // Obstacle constraint (46): ||p_k - p_o,k||^2 >= r_safe^2 for every stage k = 1..N and every obstacle that can be
   // reached within the horizon. Soft, with an exact L1 penalty of this weight per m^2 of violation.
   double r_safe = 0.6;               // [m]

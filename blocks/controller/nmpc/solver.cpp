@@ -45,7 +45,7 @@ Solver::Solver(const Params& params)
       n_(2 * params.horizon),
       shift_((params.call_period > 0.0 ? params.call_period : params.sample_time) / params.sample_time),
       ocp_(params),
-      qp_(2 * params.horizon, params.horizon * params.max_obstacles) {
+      qp_(2 * params.horizon, ocp_.max_constraints()) {
   U_.setZero(n_);
   step_.setZero(n_);
   soc_step_.setZero(n_);
@@ -59,6 +59,8 @@ Solver::Solver(const Params& params)
   bound_max_.setZero(n_);
   for (int k = 0; k < N_; ++k) bound_max_.segment<2>(2 * k) << p_.u_max, p_.r_max;
   states_.setZero(3, N_ + 1);
+  prev_mu_.setZero(std::max(N_ * p_.max_obstacles, 1));
+  mu_.setZero(std::max(ocp_.max_constraints(), 1));
 }
 
 bool Solver::set_time_budget(double seconds) {
@@ -80,6 +82,30 @@ bool Solver::set_max_sqp_iterations(int iterations) {
 void Solver::reset() {
   has_prev_ = false;
   plan_age_ = 0.0;
+  prev_mu_.setZero();
+}
+
+void Solver::warm_start_multipliers() {
+  const int m = ocp_.num_obstacle_constraints();
+  const int shift = static_cast<int>(std::lround(shift_));
+  if (!has_prev_ || m == 0 || std::abs(shift_ - shift) > 1e-9) return;
+  mu_.head(ocp_.num_constraints()).setZero();
+  for (int i = 0; i < m; ++i) {
+    const ObstacleConstraint& row = ocp_.constraint(i);
+    const int from = row.stage + shift;
+    if (from <= N_) mu_(i) = prev_mu_((from - 1) * p_.max_obstacles + row.obstacle);
+  }
+  ocp_.set_row_multipliers(mu_.head(ocp_.num_constraints()));
+}
+
+void Solver::store_multipliers(bool converged) {
+  prev_mu_.setZero();
+  if (!converged) return;
+  const auto lambda = qp_.lambda_rows();
+  for (int i = 0; i < ocp_.num_obstacle_constraints(); ++i) {
+    const ObstacleConstraint& row = ocp_.constraint(i);
+    prev_mu_((row.stage - 1) * p_.max_obstacles + row.obstacle) = lambda(i);
+  }
 }
 
 void Solver::restore_warm_start(bool has_plan, double plan_age, const Eigen::Ref<const Eigen::VectorXd>& inputs) {
@@ -219,13 +245,14 @@ Result Solver::solve(const Problem& pb) {
   }
 
   ocp_.set_problem(pb);
-  r.num_constraints = ocp_.num_constraints();
+  r.num_constraints = ocp_.num_obstacle_constraints();
   if (has_prev_) {
     shifted_previous(U_);
   } else {
     for (int k = 0; k < N_; ++k) U_.segment<2>(2 * k) = pb.u_ref[static_cast<std::size_t>(k)];
   }
   clip(U_);
+  warm_start_multipliers();
 
   const int m = ocp_.num_constraints();
   Status status = Status::kMaxIterations;
@@ -352,6 +379,7 @@ Result Solver::solve(const Problem& pb) {
     case Status::kQpFailed: ++counters_.qp_failures; break;
     case Status::kInvalidInput: ++counters_.invalid_inputs; break;
   }
+  store_multipliers(converged && r.sqp_iterations > 0);
   if (iterate_ok) {
     inputs_ = U_;
     prev_ = U_;

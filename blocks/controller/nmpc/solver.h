@@ -101,6 +101,18 @@ class Solver {
   const Eigen::VectorXd& previous_inputs() const { return prev_; }
   // Allocates nothing; `inputs` has 2N elements.
   void restore_warm_start(bool has_plan, double plan_age, const Eigen::Ref<const Eigen::VectorXd>& inputs);
+  // How far the next solve() shifts the previous plan [stages] (default: call_period / T_s). A caller whose grid
+  // moves by a varying amount per call (the runtime block's base_hold: 0 between the base's updates, one stage at
+  // each) sets it before each solve.
+  void set_warm_start_shift(double stages) { shift_ = stages; }
+  // The obstacle rows' multipliers of the previous converged solve, per (stage k = 1..N, obstacle j) at index
+  // (k - 1) max_obstacles + j (0 where no row was or the solve did not converge). The next solve's first Hessian
+  // takes them, shifted with the plan by a whole number of stages (the SQP's multiplier warm start; without it the
+  // first linearisation has mu = 0 and misses the rows' curvature through the dynamics). Restored like the plan.
+  const Eigen::VectorXd& previous_multipliers() const { return prev_mu_; }
+  void restore_multipliers(const Eigen::Ref<const Eigen::VectorXd>& multipliers) {
+    prev_mu_.head(multipliers.size()) = multipliers;
+  }
 
   // Trajectories returned by the last solve (solution or fallback): inputs [u_0, r_0, ..., r_{N-1}] and the
   // states predicted from x0 under them (3 x (N+1)).
@@ -123,13 +135,16 @@ class Solver {
   void shifted_previous(Eigen::VectorXd& out) const;
   void clip(Eigen::VectorXd& U) const;
   void apply_fallback(const Problem& pb, bool checkable, Result& r);
+  // The first linearisation's row multipliers from prev_mu_ shifted by shift_ stages (none unless a whole number).
+  void warm_start_multipliers();
+  void store_multipliers(bool converged);
   // After a rejected full step: re-solves the QP with the constraints' curvature along the step, and returns
   // whether the corrected step reaches phi_target (then trial_ holds it).
   bool second_order_correction(const QpSettings& settings, double phi_target, Result& r);
 
   Params p_;
   int N_, n_;
-  double shift_;  // call_period in stages
+  double shift_;  // the warm start's shift [stages]: call_period / T_s, or set_warm_start_shift()
   CondensedOcp ocp_;
   QpSolver qp_;
   Counters counters_;
@@ -137,6 +152,7 @@ class Solver {
   void* observer_user_ = nullptr;
 
   Eigen::VectorXd U_, step_, soc_step_, trial_, prev_, inputs_, lower_, upper_, b_, soc_b_, bound_max_;
+  Eigen::VectorXd prev_mu_, mu_;  // N max_obstacles, see previous_multipliers(); the current rows' (m_max)
   Eigen::Matrix3Xd states_;
   bool has_prev_ = false;
   double plan_age_ = 0.0;  // how far prev_ has been shifted since it was computed [s]

@@ -11,4 +11,8 @@ blocks:
     params:
       tracker/reference.file: ../../orchards/lido_field_serpentine.csv
       tracker/nmpc.enforce_time_budget: false
+      # the base's 0.1 s hold and its rate limits in the NMPC's model (docs/nmpc.md, 2: "The robot base")
+      tracker/nmpc.base_hold: true
+      tracker/nmpc.max_du: 3.0
+      tracker/nmpc.max_dr: 6.0
       cbf: {K: 1.0, C: 0.2, k_cbf: 4.0, r_max: 0.5, rate_fraction: 0.8, turn_side: left, enabled: false}
