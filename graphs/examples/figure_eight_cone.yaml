@@ -15,6 +15,8 @@ blocks:
   robot:
     type: plant.unicycle
     params: {initial_pose: [0, 0, 0.785]}
+  base_limiter:                # the robot base's own limits, as on the Husky (plant.base_limiter, docs/paper.md D23)
+    type: plant.base_limiter
   stick:
     type: hmi.stick
   operator:
@@ -38,13 +40,17 @@ wires:
   - stick.stick -> controller.stick
   - controller.mapped -> stick.target
   - operator.hand -> stick.hand
-  - controller.u -> robot.u
+  - controller.u -> base_limiter.command
+  - base_limiter.u -> robot.u
 log:
   period: 0.05
-  signals: [robot.pose, controller.u, controller.u_lambda, controller.u_o, controller.cbf_active, controller.cbf_cancelling,
+  signals: [robot.pose, controller.u, base_limiter.u, controller.u_lambda, controller.u_o, controller.cbf_active, controller.cbf_cancelling,
             controller.clearance, controller.e_xy, controller.pose_d, controller.epsilon, controller.finished]
 metrics:
   max_abs_u: {signal: "controller.u[0]", reduce: max_abs}
+  # max_abs_u: the command; max_abs_u_executed: what the base executed (1 m/s at most)
+  max_abs_u_executed: {signal: "base_limiter.u[0]", reduce: max_abs}
+  base_limited_u_s: {signal: "base_limiter.limited[0]", reduce: time_nonzero}   # the base changed u
   min_obstacle_clearance: {signal: "controller.clearance[0]", reduce: min}
   cbf_active_s: {signal: "controller.cbf_active[0]", reduce: time_nonzero}
   cbf_cancelling_s: {signal: "controller.cbf_cancelling[0]", reduce: time_nonzero}   # D24's detector

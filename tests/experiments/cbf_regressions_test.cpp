@@ -1,5 +1,5 @@
-// Regression graphs of the two failures of the paper's CBF that issue 14 found (docs/paper.md D24, D25), each run
-// with the repaired law (the default), with one repair switched off, and with the law of D7-D9 (both off), which
+// Regression graphs of the failures of the paper's CBF that issue 14 found (docs/paper.md D24, D25, D26), each run
+// with the repaired law (the default), with one repair switched off, and with the law before the repair, which
 // must reproduce the failure: so each test also fails if its graph no longer shows what it guards against.
 
 #include <gtest/gtest.h>
@@ -71,6 +71,38 @@ TEST(CbfRegressions, FigureEightConeDoesNotCreep) {
     EXPECT_GT(metric(creeping, "cbf_active_s"), 80.0);
     EXPECT_GT(metric(creeping, "cbf_cancelling_s"), 60.0) << "D24's detector misses the creep";
   }
+}
+
+// D26: run 47 of graphs/campaigns/robust_exp2a.yaml (its draws below; 2026-12-16 on main). The first moving
+// obstacle overtakes the robot while it is nearly broadside to it (L_gB_0 near its floor), and the unbounded surge
+// of (32) spikes to 88 m/s for single ticks; the base executes 1 m/s of it and the robot enters the obstacle's safe
+// circle by 0.034 m. Bounded by the base's surge, the command stays at its tracker's size and the robot stays out.
+TEST(CbfRegressions, Exp2aMovingObstacleSurgeSpikeIsBounded) {
+  const std::vector<std::string> run47 = {
+      "obstacles.scene=\"\"",
+      "obstacles.static=[{x: 26.895913960834207, y: 1.6535963788232142, r_safe: 0.6}, "
+      "{x: -1.36701589012867, y: 3.6015864244420497, r_safe: 0.6}, "
+      "{x: 10.102680885478746, y: 7.803555440747093, r_safe: 0.6}]",
+      "obstacles.static_names=Obs1, Obs2, Obs3",
+      "seed=1429185674540936",
+      "operator.reaction_delay=0.65",
+      "controller/tracker/lyap.k_x=0.42029375342238984",
+      "controller/tracker/lyap.k_psi=1.502667780036088",
+      "obstacles.paths[0].x=4.955127473181778",
+      "obstacles.paths[0].y=0.16581801875157964",
+      "obstacles.paths[1].y=0.16581801875157964",
+      "obstacles.paths[2].x=-9.9149173971946",
+      "obstacles.paths[2].y=2.7031791871432587",
+      "obstacles.paths[3].y=2.7031791871432587"};
+  const MetricsReport m = run("graphs/exp2a.yaml", run47);
+  EXPECT_GE(metric(m, "moving1_clearance"), 0.0);
+  EXPECT_LT(metric(m, "max_abs_u"), 1.5);  // the tracker's own peak (1.2 m/s), no spike
+  EXPECT_GT(metric(m, "finished_s"), 0.0);
+  std::vector<std::string> unbounded = run47;
+  unbounded.push_back("controller/cbf.surge_limit=1e9");
+  const MetricsReport spike = run("graphs/exp2a.yaml", unbounded);
+  EXPECT_GT(metric(spike, "max_abs_u"), 10.0) << "the graph no longer reproduces the spike";
+  EXPECT_LT(metric(spike, "moving1_clearance"), 0.0) << "the graph no longer reproduces the entry";
 }
 
 }  // namespace
