@@ -24,14 +24,18 @@ find_package(Freetype REQUIRED)             # text in PNG plots
 find_package(Threads REQUIRED)
 find_package(MPI COMPONENTS C QUIET)         # optional: trellis sweep across the ranks of an MPI job
 
-# Warnings for our own code only.
+include(GNUInstallDirs)
+
+# Warnings for our own code only. Inside BUILD_INTERFACE, so that the installed package (which must list it, as a
+# link-only dependency of the static libraries) passes no warning flags to a consumer.
 add_library(trellis_warnings INTERFACE)
-target_compile_options(trellis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+set(_trellis_warning_flags -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string concatenation (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   # GCC 12 also reports members left out of a C++20 designated initializer, although they have default member
   # initializers (HarnessOptions{.period = 0.1}); later GCCs do not.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers>)
+target_compile_options(trellis_warnings INTERFACE "$<BUILD_INTERFACE:${_trellis_warning_flags}>")
 
 # The fuzzers need every library instrumented for coverage and the sanitizers, so the flags apply to the whole
 # build (scripts/fuzz.sh configures build-fuzz/ this way; the normal build is unchanged).
@@ -44,13 +48,20 @@ if(TRELLIS_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Every target includes from the repository root: #include "runtime/block.h".
-include_directories(${PROJECT_SOURCE_DIR})
+# Every header is included from the repository root (#include "runtime/block.h"); installed, from
+# include/trellis. A usage requirement, which the libraries pass on, so that a consumer's targets (find_package or
+# add_subdirectory) get the path by linking them.
+add_library(trellis_headers INTERFACE)
+target_include_directories(trellis_headers INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/trellis>)
 
 add_subdirectory(runtime)
 add_subdirectory(blocks)
 add_subdirectory(io)
 add_subdirectory(apps)
+# cmake --install: the program, the libraries with their headers, graphs and docs, and the CMake package
+# (find_package(trellis), docs/packaging.md); also the trellis:: names of the targets inside this build.
+include(cmake/TrellisInstall.cmake)
 add_subdirectory(examples)
 
 if(TRELLIS_BUILD_TESTS)
@@ -62,4 +73,9 @@ endif()
 
 if(TRELLIS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# cpack: the Debian package (docs/packaging.md); not when trellis is a subdirectory of another project.
+if(PROJECT_IS_TOP_LEVEL)
+  include(cmake/TrellisDebianPackage.cmake)
 endif()

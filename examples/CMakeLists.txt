@@ -1,1 +1,3 @@
-# Examples are graphs and scripts; nothing to compile yet.
+# The example plugin (examples/plugin, a project of its own against an installed trellis), built here against the
+# tree for its test (tests/package).
+add_subdirectory(plugin)

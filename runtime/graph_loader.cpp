@@ -66,7 +66,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
   }
   static const std::set<std::string> top_keys = {"name", "description", "base", "remove", "clock", "solver", "seed",
                                                  "params", "blocks", "wires", "log", "metrics", "plots", "inputs",
-                                                 "outputs"};
+                                                 "outputs", "plugins"};
   static const std::set<std::string> sub_keys = {"name", "description", "params", "blocks", "wires", "log", "inputs",
                                                  "outputs"};
   check_keys(root, file, top ? top_keys : sub_keys, top ? "a graph" : "a subsystem file (clock, solver, seed, metrics and plots belong to the top-level graph)");
@@ -78,6 +78,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
     if (root["solver"])
       parse_settings(root["solver"], file, g_.solver, {"type", "method", "table", "rtol", "atol", "max_step", "substeps"}, "solver");
     if (root["seed"]) g_.seed = ValueSpec{root["seed"], loc_of(root["seed"], file)};
+    if (root["plugins"]) parse_plugins(root["plugins"], file, base_dir);
   }
   if (root["params"]) parse_params(root["params"], file, prefix);
   if (!root["blocks"]) {

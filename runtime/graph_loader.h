@@ -88,6 +88,7 @@ class Loader {
                                                   const std::string& metric);
   void parse_plots(const YAML::Node& plots, const std::string& file, const std::string& base_dir);
   void parse_exports(const YAML::Node& root, const std::string& file, const std::string& prefix, Exports& out);
+  void parse_plugins(const YAML::Node& list, const std::string& file, const std::string& base_dir);
   void parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
                       const std::set<std::string>& allowed, const std::string& where);
 

@@ -186,6 +186,7 @@ struct GraphSpec {
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;
   std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first
+  std::vector<std::string> plugins;     // the plugin files its 'plugins:' lists loaded (absolute paths)
   // "instance.port" of every subsystem's exported output -> the internal output it names.
   std::map<std::string, PortRef> output_aliases;
   std::vector<SubsystemParamSpec> parameters;  // every subsystem's declared parameters, outermost first

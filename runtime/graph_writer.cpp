@@ -55,6 +55,7 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
   solver["substeps"] = g.solver.substeps;
   root["solver"] = solver;
   root["seed"] = g.seed;
+  if (!spec.plugins.empty()) root["plugins"] = flow_list(spec.plugins);
 
   YAML::Node blocks(YAML::NodeType::Map);
   for (const CompiledBlock& b : g.blocks) {

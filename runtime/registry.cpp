@@ -13,6 +13,10 @@ Registry& Registry::global() {
 }
 
 void Registry::add(BlockType type) {
+  if (collecting_ != nullptr) {
+    collecting_->push_back(std::move(type));
+    return;
+  }
   if (find(type.name) != nullptr) throw std::logic_error("block type registered twice: " + type.name);
   types_.push_back(std::make_unique<BlockType>(std::move(type)));
 }

@@ -37,8 +37,14 @@ class Registry {
   std::vector<const BlockType*> all() const;  // sorted by name
   std::vector<std::string> closest_names(std::string_view name, std::size_t at_most = 3) const;
 
+  // While a plugin is being loaded (runtime/plugin_loader.cpp), add() appends to `into` instead, so that the
+  // registrations a plugin's static initialisers make are checked like the types it lists, and a duplicate is
+  // reported rather than thrown out of dlopen. nullptr: add() registers again.
+  void collect_registrations(std::vector<BlockType>* into) { collecting_ = into; }
+
  private:
   std::vector<std::unique_ptr<BlockType>> types_;
+  std::vector<BlockType>* collecting_ = nullptr;
 };
 
 #define TRELLIS_CONCAT_INNER(a, b) a##b

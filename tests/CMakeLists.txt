@@ -3,7 +3,7 @@
 function(trellis_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main trellis_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} trellis_headers GTest::gtest GTest::gtest_main trellis_warnings)
   # Test names carry their executable ("runtime_tests.Solver.X"), so `ctest -R runtime_tests` selects a binary.
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
                        PROPERTIES LABELS "${T_LABELS}")
@@ -11,6 +11,7 @@ endfunction()
 
 # Link it to count heap allocations (it interposes the C allocator): tests/support/allocation_counter.h.
 add_library(trellis_allocation_counter OBJECT support/allocation_counter.cpp)
+target_link_libraries(trellis_allocation_counter PRIVATE trellis_headers)
 
 # TRELLIS_TEST_DIRS limits the build to some tests/ subfolders (e.g. "runtime;blocks") while working on them.
 set(TRELLIS_TEST_DIRS "" CACHE STRING "Only these tests/ subfolders (empty: all)")

@@ -15,6 +15,15 @@ endif()
 
 add_executable(trellis main.cpp commands.cpp params_command.cpp plots.cpp launch.cpp sweep_command.cpp)
 target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings)
+# Plugins (runtime/plugin_loader.h) link against the runtime inside the program: it exports its symbols
+# (-rdynamic) and holds the whole runtime, parameter and law libraries, not only the parts the built-in blocks
+# use, so that a plugin finds every function their headers declare.
+# Their object files join the program's own (the archives that follow on the link line then add nothing; a
+# --whole-archive link would repeat them, since CMake 3.25 lists a static library more than once).
+set_target_properties(trellis PROPERTIES ENABLE_EXPORTS ON)
+foreach(lib trellis_runtime trellis_params trellis_input trellis_laws)
+  target_sources(trellis PRIVATE $<TARGET_OBJECTS:${lib}>)
+endforeach()
 # I/O block libraries (OBJECT libraries, so that their registrations are linked) join when they are built.
 foreach(io_blocks trellis_dds_blocks trellis_driver_blocks)
   if(TARGET ${io_blocks})

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/trellis/commands.h"
+#include "runtime/plugin_loader.h"
 
 namespace {
 
@@ -175,6 +176,14 @@ int main(int argc, char** argv) {
     } else {
       options.positional.push_back(a);
     }
+  }
+  // Plugins that TRELLIS_PLUGINS names join the registry before a command looks a block type up; one that cannot
+  // be used is an invalid graph's error (status 2).
+  try {
+    trellis::load_environment_plugins();
+  } catch (const trellis::PluginError& e) {
+    std::fprintf(stderr, "trellis: %s\n", e.what());
+    return kInvalidGraph;
   }
   // The commands report a graph's faults (status 2) and a run's (status 3) themselves; an exception that still
   // escapes is reported as a failed run rather than ending in std::terminate's abort.

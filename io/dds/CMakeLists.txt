@@ -23,8 +23,10 @@ idlc_generate(TARGET trellis_dds_idl FILES ${_trellis_idl}
 
 # The generated C type support, compiled without our warning flags (it is not our code).
 add_library(trellis_dds_types STATIC)
-target_link_libraries(trellis_dds_types PRIVATE trellis_dds_idl PUBLIC CycloneDDS::ddsc)
-target_include_directories(trellis_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# The idlc target (generated sources) only while building; installed, the generated headers are in include/trellis/idl.
+target_link_libraries(trellis_dds_types PRIVATE $<BUILD_INTERFACE:trellis_dds_idl> PUBLIC CycloneDDS::ddsc)
+target_include_directories(trellis_dds_types PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/trellis/idl>)
 set_target_properties(trellis_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(trellis_dds STATIC
@@ -33,7 +35,7 @@ add_library(trellis_dds STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/endpoint.cpp)
-target_link_libraries(trellis_dds PUBLIC trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
+target_link_libraries(trellis_dds PUBLIC trellis_headers trellis_dds_types CycloneDDS::ddsc PRIVATE trellis_warnings)
 set_target_properties(trellis_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Ping-pong latency between two processes on loopback (a benchmark, not a test): docs/dds.md.

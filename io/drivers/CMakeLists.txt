@@ -20,7 +20,7 @@ foreach(src IN LISTS _trellis_driver_sources)
 endforeach()
 
 add_library(trellis_drivers STATIC ${_trellis_driver_lib_sources})
-target_link_libraries(trellis_drivers PUBLIC Eigen3::Eigen yaml-cpp trellis_input PRIVATE trellis_warnings)
+target_link_libraries(trellis_drivers PUBLIC trellis_headers Eigen3::Eigen yaml-cpp trellis_input PRIVATE trellis_warnings)
 
 if(NOT _trellis_driver_block_sources)
   return()

@@ -16,4 +16,4 @@ add_library(trellis_plot STATIC
   stroke.cpp
   text.cpp
   ticks.cpp)
-target_link_libraries(trellis_plot PRIVATE ZLIB::ZLIB Freetype::Freetype trellis_warnings)
+target_link_libraries(trellis_plot PUBLIC trellis_headers PRIVATE ZLIB::ZLIB Freetype::Freetype trellis_warnings)
