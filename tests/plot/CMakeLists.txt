@@ -3,7 +3,7 @@
 find_package(PNG REQUIRED)
 
 add_library(trellis_plot_png_reader STATIC png_reader.cpp)
-target_link_libraries(trellis_plot_png_reader PUBLIC ZLIB::ZLIB PRIVATE trellis_warnings)
+target_link_libraries(trellis_plot_png_reader PUBLIC trellis_headers ZLIB::ZLIB PRIVATE trellis_warnings)
 
 trellis_test(plot_png_encoder_test SOURCES png_encoder_test.cpp
              LIBS trellis_plot trellis_plot_png_reader PNG::PNG LABELS plot)
