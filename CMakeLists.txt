@@ -19,8 +19,6 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)             # target: yaml-cpp (0.7.0 has no namespaced target)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint)
-find_package(ZLIB REQUIRED)                 # PNG plots
-find_package(Freetype REQUIRED)             # text in PNG plots
 find_package(Threads REQUIRED)
 find_package(MPI COMPONENTS C QUIET)         # optional: trellis sweep across the ranks of an MPI job
 

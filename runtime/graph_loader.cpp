@@ -12,6 +12,7 @@
 #include "runtime/checked_int.h"
 #include "runtime/graph_loader.h"
 #include "runtime/input_file.h"
+#include "runtime/output_formats.h"
 #include "runtime/text_util.h"
 #include "runtime/yaml_document.h"
 
@@ -316,7 +317,19 @@ void Loader::parse_log(const YAML::Node& log, const std::string& file, const std
   // A fresh handle for the list: assigning to a handle of `log` would overwrite the document's node.
   const YAML::Node signals = log.IsMap() ? log["signals"] : log;
   if (log.IsMap()) {
-    check_keys(log, file, {"signals", "period"}, "'log'");
+    check_keys(log, file, {"signals", "period", "formats"}, "'log'");
+    if (const YAML::Node formats = log["formats"]) {
+      if (!prefix.empty()) {
+        sink_.error(loc_of(formats, file), "the log formats belong to the top-level graph");
+      } else if (auto list = formats_of(formats, file, kLogFormats, "'log' formats")) {
+        if (std::find(list->begin(), list->end(), "csv") == list->end()) {
+          sink_.error(loc_of(formats, file), "'log' formats: signals.csv is always written (plots and sweeps read "
+                                             "it); list csv too, e.g. [csv, mcap]");
+        } else {
+          g_.log_formats = *list;
+        }
+      }
+    }
     if (log["period"]) {
       if (!prefix.empty()) {
         sink_.error(loc_of(log["period"], file), "the log period belongs to the top-level graph");

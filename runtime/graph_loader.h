@@ -87,6 +87,9 @@ class Loader {
   std::optional<MetricGateSpec> parse_metric_gate(const YAML::Node& gate, const std::string& file,
                                                   const std::string& metric);
   void parse_plots(const YAML::Node& plots, const std::string& file, const std::string& base_dir);
+  // `formats: [a, b]` (graph_loader_outputs.cpp): each one of `allowed`, none twice, at least one.
+  std::optional<std::vector<std::string>> formats_of(const YAML::Node& list, const std::string& file,
+                                                     const std::vector<std::string>& allowed, const std::string& what);
   void parse_exports(const YAML::Node& root, const std::string& file, const std::string& prefix, Exports& out);
   void parse_settings(const YAML::Node& node, const std::string& file, std::map<std::string, ValueSpec>& into,
                       const std::set<std::string>& allowed, const std::string& where);

@@ -7,6 +7,7 @@
 
 #include "runtime/graph_loader.h"
 #include "runtime/input_file.h"
+#include "runtime/output_formats.h"
 #include "runtime/text_util.h"
 
 namespace trellis::loading {
@@ -23,7 +24,11 @@ constexpr double kMaxFigureHeight = 50;  // the sum of a figure's panel heights
 // Files the run writes itself; a plot must not replace them.
 const std::set<std::string> kRunFiles = {"signals.csv", "metrics.json", "graph.yaml"};
 
-// Why a plot's file name is not a PNG inside the run folder, or "" when it is.
+// Why a plot's file name is not a figure inside the run folder, or "" when it is.
+bool is_plot_format(const std::string& name) {
+  return std::find(kPlotFormats.begin(), kPlotFormats.end(), name) != kPlotFormats.end();
+}
+
 std::string plot_file_problem(const std::string& name) {
   if (name.empty()) return "names no file";
   const fs::path path(name);
@@ -31,7 +36,8 @@ std::string plot_file_problem(const std::string& name) {
   if (path.has_parent_path()) return "is not a plain file name; plots are written inside the run folder, without folders";
   if (name == "." || name == "..") return "is not a file name";
   if (kRunFiles.count(name)) return "is a file the run writes itself (signals.csv, metrics.json, graph.yaml)";
-  if (path.extension() != ".png") return "must end in .png";
+  const std::string extension = path.extension().string();
+  if (extension.empty() || !is_plot_format(extension.substr(1))) return "must end in .png, .svg or .pdf";
   return "";
 }
 
@@ -141,16 +147,23 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
   }
   for (const YAML::Node& p : plots) {
     if (!p.IsMap() || !p["file"] || !p["panels"] || !p["panels"].IsSequence()) {
-      sink_.error(loc_of(p, file), "a plot needs 'file' (a PNG name) and a list of 'panels'");
+      sink_.error(loc_of(p, file), "a plot needs 'file' (a .png, .svg or .pdf name) and a list of 'panels'");
       continue;
     }
-    check_keys(p, file, {"file", "title", "panels"}, "a plot");
+    check_keys(p, file, {"file", "formats", "title", "panels"}, "a plot");
     PlotSpec plot;
     plot.loc = loc_of(p, file);
-    plot.file = text_of(p["file"], file, "a PNG file name");
+    plot.file = text_of(p["file"], file, "a figure file name");
     if (p["file"].IsScalar()) {
-      if (const std::string problem = plot_file_problem(plot.file); !problem.empty())
+      if (const std::string problem = plot_file_problem(plot.file); !problem.empty()) {
         sink_.error(loc_of(p["file"], file), "plot file '" + excerpt(plot.file) + "' " + problem);
+      } else {
+        plot.formats = {fs::path(plot.file).extension().string().substr(1)};
+      }
+    }
+    if (const YAML::Node formats = p["formats"]) {
+      if (auto list = formats_of(formats, file, kPlotFormats, "plot '" + excerpt(plot.file) + "': 'formats'"))
+        plot.formats = *list;
     }
     if (p["title"]) plot.title = text_of(p["title"], file, "a title");
     double figure_height = 0;
@@ -247,6 +260,32 @@ void Loader::parse_plots(const YAML::Node& plots, const std::string& file, const
     std::erase_if(g_.plots, [&](const PlotSpec& x) { return x.file == plot.file; });
     g_.plots.push_back(std::move(plot));
   }
+}
+
+std::optional<std::vector<std::string>> Loader::formats_of(const YAML::Node& list, const std::string& file,
+                                                           const std::vector<std::string>& allowed,
+                                                           const std::string& what) {
+  std::string all;
+  for (const std::string& a : allowed) all += (all.empty() ? "" : ", ") + a;
+  if (!list.IsSequence() || list.size() == 0) {
+    sink_.error(loc_of(list, file), what + " is a list of one or more of: " + all + " (e.g. [" + allowed.front() + ", " +
+                                        allowed.back() + "])");
+    return std::nullopt;
+  }
+  std::vector<std::string> formats;
+  for (const YAML::Node& f : list) {
+    const std::string name = f.IsScalar() ? f.Scalar() : "";
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      sink_.error(loc_of(f, file), what + ": '" + excerpt(name) + "' is not one of " + all);
+      return std::nullopt;
+    }
+    if (std::find(formats.begin(), formats.end(), name) != formats.end()) {
+      sink_.error(loc_of(f, file), what + ": '" + name + "' is listed twice");
+      return std::nullopt;
+    }
+    formats.push_back(name);
+  }
+  return formats;
 }
 
 }  // namespace trellis::loading

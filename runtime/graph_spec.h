@@ -164,7 +164,8 @@ struct PanelSpec {
 };
 
 struct PlotSpec {
-  std::string file;  // PNG name inside the run directory
+  std::string file;  // name inside the run directory, ending in .png, .svg or .pdf
+  std::vector<std::string> formats;  // "png", "svg", "pdf": one file each (the file's extension replaced)
   std::string title;
   std::vector<PanelSpec> panels;
   SourceLoc loc;
@@ -183,6 +184,7 @@ struct GraphSpec {
   std::vector<BlockSpec> blocks;
   std::vector<WireSpec> wires;
   std::vector<PortRef> logged;
+  std::vector<std::string> log_formats = {"csv"};  // "csv" (always) and "mcap" (runtime/output_formats.h)
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;
   std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first

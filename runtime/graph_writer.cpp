@@ -80,6 +80,7 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
   std::vector<std::string> logged;
   for (const PortRef& r : spec.logged) logged.push_back(r.str());
   log["signals"] = flow_list(logged);
+  if (spec.log_formats != std::vector<std::string>{"csv"}) log["formats"] = flow_list(spec.log_formats);
   root["log"] = log;
 
   if (!spec.metrics.empty()) {
@@ -107,6 +108,7 @@ std::string resolved_graph_yaml(const CompiledGraph& g) {
     for (const PlotSpec& p : spec.plots) {
       YAML::Node plot(YAML::NodeType::Map);
       plot["file"] = p.file;
+      plot["formats"] = flow_list(p.formats);
       if (!p.title.empty()) plot["title"] = p.title;
       YAML::Node panels(YAML::NodeType::Sequence);
       for (const PanelSpec& q : p.panels) {

@@ -6,10 +6,13 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <memory>
 
 #include "runtime/graph_writer.h"
 #include "runtime/input_file.h"
+#include "runtime/mcap_signal_log.h"
 #include "runtime/output_file.h"
+#include "runtime/output_formats.h"
 #include "runtime/percentile.h"
 #include "runtime/signal_log.h"
 #include "runtime/simulator.h"
@@ -36,8 +39,15 @@ std::vector<std::string> figures_of_earlier_run(const std::string& graph_yaml) {
   try {
     const YAML::Node root = YAML::Load(*text);
     if (!root.IsMap() || !root["plots"].IsSequence()) return {};
-    for (const YAML::Node& plot : root["plots"])
-      if (plot.IsMap() && plot["file"].IsScalar()) files.push_back(plot["file"].Scalar());
+    for (const YAML::Node& plot : root["plots"]) {
+      if (!plot.IsMap() || !plot["file"].IsScalar()) continue;
+      files.push_back(plot["file"].Scalar());
+      if (!plot["formats"].IsSequence()) continue;
+      for (const YAML::Node& format : plot["formats"]) {
+        if (format.IsScalar())
+          files.push_back(fs::path(plot["file"].Scalar()).replace_extension(format.Scalar()).string());
+      }
+    }
   } catch (const YAML::Exception&) {
     return {};
   }
@@ -108,19 +118,23 @@ RunResult step_to_the_end(Simulator& sim, const RunOptions& options, std::vector
   return result;
 }
 
-// Prepares the run folder and writes graph.yaml; opens the log (as signals.csv.partial); the caller runs the
-// ticks, then finish() completes the files.
+// Prepares the run folder and writes graph.yaml; opens the logs (as signals.csv.partial, and signals.mcap.partial
+// when the graph asks for MCAP); the caller runs the ticks, then finish() completes the files.
 class RunOutputs {
  public:
   RunOutputs(CompiledGraph& graph, const std::string& dir, Simulator& sim)
       : graph_(graph), dir_(dir), log_(graph, prepare(graph, dir)), signal_metrics_(graph) {
     sim.add_observer(&log_);
+    if (logs_mcap(graph.spec)) {
+      mcap_ = std::make_unique<McapSignalLog>(graph, partial_path(path_in(dir, "signals.mcap")));
+      sim.add_observer(mcap_.get());
+    }
     sim.add_observer(&signal_metrics_);
   }
 
   CsvSignalLog& log() { return log_; }
 
-  // Closes the log and renames it to signals.csv (unless writing it failed), writes the figures of a completed
+  // Closes the logs and renames them to signals.csv and signals.mcap (unless writing failed), writes the figures of a completed
   // run, and last metrics.json: the run's own figures, the graph's reductions, and what blocks report. A failure
   // of any of these becomes `failure`, unless the run had failed already; throws RunError when metrics.json
   // itself cannot be written.
@@ -132,6 +146,14 @@ class RunOutputs {
       commit_partial(log_path);
     } catch (const OutputError& e) {
       if (failure.empty()) failure = e.what();
+    }
+    if (mcap_) {
+      try {
+        mcap_->close();
+        commit_partial(path_in(dir_, "signals.mcap"));
+      } catch (const OutputError& e) {
+        if (failure.empty()) failure = e.what();
+      }
     }
     if (failure.empty() && result.interrupted_by == 0 && options.write_figures) {
       try {
@@ -167,15 +189,18 @@ class RunOutputs {
   CompiledGraph& graph_;
   std::string dir_;
   CsvSignalLog log_;
+  std::unique_ptr<McapSignalLog> mcap_;  // log: formats lists mcap
   SignalMetrics signal_metrics_;
 };
 
 }  // namespace
 
 void remove_earlier_run(const CompiledGraph& graph, const std::string& dir) {
-  std::vector<std::string> files = {"signals.csv", "metrics.json", "graph.yaml"};
+  std::vector<std::string> files = {"signals.csv", "signals.mcap", "metrics.json", "graph.yaml"};
   for (const std::string& f : figures_of_earlier_run(path_in(dir, "graph.yaml"))) files.push_back(f);
-  for (const PlotSpec& p : graph.spec.plots) files.push_back(p.file);
+  for (const PlotSpec& p : graph.spec.plots) {
+    for (const std::string& f : figure_files(p)) files.push_back(f);
+  }
   for (const std::string& f : files) {
     if (!inside_run_folder(f)) continue;
     const fs::path path = fs::path(dir) / f;

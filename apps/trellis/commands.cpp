@@ -26,6 +26,10 @@ std::unique_ptr<CompiledGraph> load(const Options& o, int& status) {
   try {
     auto graph = compile_graph(load_graph(o.positional[0], o.load));
     for (const auto& w : graph->warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    // --plot-format and --log-format replace what the graph says (and graph.yaml records them).
+    if (!o.log_formats.empty()) graph->spec.log_formats = o.log_formats;
+    for (PlotSpec& p : graph->spec.plots)
+      if (!o.plot_formats.empty()) p.formats = o.plot_formats;
     return graph;
   } catch (const GraphError& e) {
     for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());

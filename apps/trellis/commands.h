@@ -22,6 +22,8 @@ struct Options {
   std::string output;
   LoadOptions load;
   bool plots = true;
+  std::vector<std::string> plot_formats;  // --plot-format png,svg,pdf: every figure in these (empty: the graph's)
+  std::vector<std::string> log_formats;   // --log-format csv,mcap (empty: the graph's log: formats)
   bool quiet = false;
   // deploy
   double duration_s = -1.0;

@@ -1,5 +1,6 @@
 // The trellis command line: run, check, params, blocks, draw, deploy, launch.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "apps/trellis/commands.h"
+#include "runtime/output_formats.h"
 
 namespace {
 
@@ -18,7 +20,10 @@ void usage(std::FILE* to) {
   std::fputs(
       "usage:\n"
       "  trellis run GRAPH.yaml [-o DIR] [--set BLOCK.PARAM=VALUE]... [-p PARAMS.yaml]... [--no-plots]\n"
-      "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's PNG plots\n"
+      "              [--plot-format png,svg,pdf] [--log-format csv,mcap]\n"
+      "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's plots\n"
+      "      (--plot-format: every figure in these formats instead of the graph's; --log-format csv,mcap: also\n"
+      "      DIR/signals.mcap, for Foxglove Studio and PlotJuggler; deploy takes --log-format too)\n"
       "      (DIR defaults to out/<graph name>; an earlier run's files there are removed first). Each file gets its\n"
       "      name only once whole (until then NAME.partial). SIGINT/SIGTERM stop the run at the next tick, keep\n"
       "      the log and write metrics.json with \"status\": \"interrupted\"\n"
@@ -164,6 +169,21 @@ int main(int argc, char** argv) {
       options.resume = true;
     } else if (a == "--lock-memory") {
       options.lock_memory = true;
+    } else if (a == "--plot-format" || a == "--log-format") {
+      const char* v = value(a.c_str());
+      if (!v) return kUsage;
+      const bool plot = a == "--plot-format";
+      std::string why;
+      auto formats = trellis::parse_format_list(v, plot ? trellis::kPlotFormats : trellis::kLogFormats, why);
+      if (formats && !plot && std::find(formats->begin(), formats->end(), "csv") == formats->end()) {
+        formats.reset();
+        why = "signals.csv is always written (plots and sweeps read it); list csv too, e.g. csv,mcap";
+      }
+      if (!formats) {
+        std::fprintf(stderr, "trellis: %s %s: %s\n", a.c_str(), v, why.c_str());
+        return kInvalidValue;
+      }
+      (plot ? options.plot_formats : options.log_formats) = *formats;
     } else if (a == "--no-plots") {
       options.plots = false;
     } else if (a == "-q" || a == "--quiet") {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "blocks/world/scene/orchard_scene.h"
+#include "runtime/output_formats.h"
 
 namespace trellis::cli {
 namespace {
@@ -162,7 +163,15 @@ void render_plots(const CompiledGraph& g, const std::string& run_dir) {
   if (g.spec.plots.empty()) return;
   namespace fs = std::filesystem;
   const SignalTable table = read_signal_csv((fs::path(run_dir) / "signals.csv").string());
-  for (const auto& [file, figure] : figures_of(g, table)) plot::write_png(figure, (fs::path(run_dir) / file).string());
+  const auto figures = figures_of(g, table);
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    const PlotSpec& spec = g.spec.plots[i];
+    const std::vector<std::string> files = figure_files(spec);
+    for (std::size_t f = 0; f < files.size(); ++f) {
+      // The loader accepts only the formats that format_named() knows.
+      plot::write_figure(figures[i].second, (fs::path(run_dir) / files[f]).string(), *plot::format_named(spec.formats[f]));
+    }
+  }
 }
 
 }  // namespace trellis::cli

@@ -1,19 +1,19 @@
-# trellis_plot: PNG figures (stacked time-series panels, equal-aspect XY maps) from plain data.
-# zlib does deflate and CRC-32 for the PNG encoder; FreeType renders the DejaVu Sans labels.
+# trellis_plot: figures (stacked time-series panels, equal-aspect XY maps) from plain data, drawn with Cairo as
+# PNG, SVG or PDF; text with Cairo's toy font API (DejaVu Sans through fontconfig).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo cairo-png cairo-svg cairo-pdf)
+
 add_library(trellis_plot STATIC
   axes_painter.cpp
   axis_range.cpp
-  canvas.cpp
   clip.cpp
-  coverage_mask.cpp
   data_painter.cpp
   decimate.cpp
   figure_checks.cpp
   layout.cpp
   legend.cpp
-  png_encoder.cpp
+  line_style.cpp
   render.cpp
-  stroke.cpp
   text.cpp
   ticks.cpp)
-target_link_libraries(trellis_plot PRIVATE ZLIB::ZLIB Freetype::Freetype trellis_warnings)
+target_link_libraries(trellis_plot PUBLIC PkgConfig::CAIRO PRIVATE trellis_warnings)

@@ -1,7 +1,8 @@
 #pragma once
-// trellis_plot: report-quality PNG figures from plain data. A Figure is a stack of Panels, top to bottom; each
-// panel draws time series or XY data (lines, dashes, dots, markers), circles, line segments and shaded time
-// intervals, with nice ticks, grid, labels and a legend. Build the structs, then call write_png() or render().
+// trellis_plot: report-quality figures from plain data, drawn with Cairo as PNG, SVG or PDF. A Figure is a stack
+// of Panels, top to bottom; each panel draws time series or XY data (lines, dashes, dots, markers), circles, line
+// segments and shaded time intervals, with nice ticks, grid, labels and a legend. Build the structs, then call
+// write_figure().
 //
 // Non-finite values never crash the renderer: a NaN or infinite point breaks a line into pieces, and circles or
 // segments with non-finite geometry are skipped. Bands may use +-infinity for "from the left/right edge".
@@ -15,11 +16,11 @@
 #include <vector>
 
 #include "io/plot/color.h"
-#include "io/plot/image.h"
 
 namespace trellis::plot {
 
-inline constexpr const char* kDefaultFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// Found through fontconfig; Debian's fonts-dejavu-core provides it.
+inline constexpr const char* kDefaultFontFamily = "DejaVu Sans";
 
 enum class LineStyle { Solid, Dashed, Dotted, Markers };
 
@@ -74,7 +75,7 @@ struct Figure {
   std::string title{};
   std::vector<Panel> panels{};  // stacked top to bottom, their plot areas aligned on the left
   double font_size_px = 13;     // axis labels; tick labels, titles and legend scale from it
-  std::string font_path = kDefaultFontPath;
+  std::string font_family = kDefaultFontFamily;
 };
 
 // Where a panel ended up: its plot area in image pixels ([x, x + width) by [y, y + height), y down; the frame
@@ -88,16 +89,25 @@ struct PanelGeometry {
   double y_to_pixel(double value) const { return y + (ylim.second - value) / (ylim.second - ylim.first) * height; }
 };
 
-struct Rendering {
-  Image image{};
+// The figure's size in pixels (one pixel is one point in SVG and PDF) and where each panel went.
+struct FigureGeometry {
+  int width = 0, height = 0;
   std::vector<PanelGeometry> panels{};  // one per Figure::panels entry, same order
 };
 
-// Throws std::invalid_argument for an inconsistent figure (mismatched x/y lengths, bad limits or sizes; the
-// message names the panel and series) and std::runtime_error when the font cannot be loaded (naming its path).
-Rendering render(const Figure& figure);
+enum class Format { Png, Svg, Pdf };
 
-// render() and encode; also throws std::runtime_error naming `path` when the file cannot be written.
-void write_png(const Figure& figure, const std::string& path);
+// "png", "svg", "pdf" (lower case, as in YAML and on the command line); none for anything else.
+std::optional<Format> format_named(const std::string& name);
+const char* format_name(Format format);  // "png", ...; the file extension without its dot
+
+// Throws std::invalid_argument for an inconsistent figure (mismatched x/y lengths, bad limits or sizes; the
+// message names the panel and series).
+FigureGeometry figure_geometry(const Figure& figure);
+
+// Draws the figure into `path` as `format`, through PATH.partial renamed once whole, so that a file under its own
+// name is never half written. Throws what figure_geometry() throws, and std::runtime_error naming the file and
+// the reason when Cairo fails or the file cannot be written.
+void write_figure(const Figure& figure, const std::string& path, Format format);
 
 }  // namespace trellis::plot

@@ -59,7 +59,7 @@ struct Pass {
   Margins needed;
 };
 
-Pass lay_out_panels(const Figure& figure, TextRenderer& text, const TextSizes& sizes, int first_top,
+Pass lay_out_panels(const Figure& figure, Text& text, const TextSizes& sizes, int first_top,
                     int left_fixed, const Margins& margins) {
   Pass pass;
   const int tick_line = text.line_height(sizes.tick);
@@ -114,7 +114,7 @@ Pass lay_out_panels(const Figure& figure, TextRenderer& text, const TextSizes& s
 
 }  // namespace
 
-FigureLayout layout_figure(const Figure& figure, TextRenderer& text) {
+FigureLayout layout_figure(const Figure& figure, Text& text) {
   FigureLayout layout;
   layout.width = figure.width_px;
   layout.sizes = text_sizes(figure.font_size_px);

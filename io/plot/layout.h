@@ -44,6 +44,6 @@ inline constexpr int kTitleGap = 6;
 
 // Throws std::invalid_argument (naming the panel) when a panel leaves no room for its plot area, and whatever
 // panel_limits() throws for bad limits.
-FigureLayout layout_figure(const Figure& figure, TextRenderer& text);
+FigureLayout layout_figure(const Figure& figure, Text& text);
 
 }  // namespace trellis::plot

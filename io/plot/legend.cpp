@@ -6,9 +6,8 @@
 #include <set>
 
 #include "io/plot/axes_painter.h"
-#include "io/plot/canvas.h"
-#include "io/plot/coverage_mask.h"
-#include "io/plot/stroke.h"
+#include "io/plot/cairo_handles.h"
+#include "io/plot/line_style.h"
 
 namespace trellis::plot {
 namespace {
@@ -69,25 +68,34 @@ Box best_box(int width, int height, const PanelGeometry& g, const std::vector<st
   return best;
 }
 
-void draw_swatch(CoverageMask& mask, const LegendEntry& entry, int x, double centre_y, int row_height) {
+void draw_swatch(cairo_t* cr, const LegendEntry& entry, int x, double centre_y, int row_height) {
   const double x1 = x + kSwatchWidth;
   const double width = std::min(entry.width_px, kMaxSwatchLineWidth);
   const double radius = std::max(2.0, row_height / 2.0 - 2);
+  const double middle = (x + x1) / 2;
+  cairo_new_path(cr);
+  set_source(cr, entry.color);
   switch (entry.swatch) {
-    case LegendEntry::Swatch::Line: {
-      Stroker stroker(mask, dash_pattern(entry.style, width), width);
-      stroker.move_to(x + width / 2, centre_y);
-      stroker.line_to(x1 - width / 2, centre_y);
+    case LegendEntry::Swatch::Line:
+      set_stroke(cr, entry.style, width);
+      cairo_move_to(cr, x + width / 2, centre_y);
+      cairo_line_to(cr, x1 - width / 2, centre_y);
+      cairo_stroke(cr);
       break;
-    }
-    case LegendEntry::Swatch::Marker: {
-      const double marker = std::min(1.5 * entry.width_px, radius);
-      mask.add_ellipse((x + x1) / 2, centre_y, marker, marker);
+    case LegendEntry::Swatch::Marker:
+      cairo_arc(cr, middle, centre_y, std::min(1.5 * entry.width_px, radius), 0, 2 * M_PI);
+      cairo_fill(cr);
       break;
-    }
-    case LegendEntry::Swatch::Disc: mask.add_ellipse((x + x1) / 2, centre_y, radius, radius); break;
-    case LegendEntry::Swatch::Ring: mask.add_ellipse_outline((x + x1) / 2, centre_y, radius, radius, width); break;
-    case LegendEntry::Swatch::Patch: mask.add_rect(x, centre_y - radius, x1, centre_y + radius); break;
+    case LegendEntry::Swatch::Disc:
+      cairo_arc(cr, middle, centre_y, radius, 0, 2 * M_PI);
+      cairo_fill(cr);
+      break;
+    case LegendEntry::Swatch::Ring:
+      set_stroke(cr, LineStyle::Solid, width);
+      cairo_arc(cr, middle, centre_y, radius, 0, 2 * M_PI);
+      cairo_stroke(cr);
+      break;
+    case LegendEntry::Swatch::Patch: fill_rect(cr, x, centre_y - radius, x1, centre_y + radius, entry.color); break;
   }
 }
 
@@ -115,7 +123,7 @@ std::vector<LegendEntry> legend_entries(const Panel& panel, const std::vector<Co
   return entries;
 }
 
-void draw_legend(Image& image, TextRenderer& text, const std::vector<LegendEntry>& entries,
+void draw_legend(cairo_t* cr, Text& text, const std::vector<LegendEntry>& entries,
                  const PanelGeometry& geometry, const std::vector<std::uint8_t>& occupancy, int font_px) {
   if (entries.empty()) return;
   const int row_height = text.line_height(font_px) + 4;
@@ -126,23 +134,25 @@ void draw_legend(Image& image, TextRenderer& text, const std::vector<LegendEntry
   const int height = 2 * kPadding + static_cast<int>(entries.size()) * row_height;
   const Box box = best_box(width, height, geometry, occupancy);
 
-  fill_rect(image, box.x, box.y, box.x + box.width, box.y + box.height, kBoxFill);
-  fill_rect(image, box.x, box.y, box.x + box.width, box.y + 1, kBoxBorder);
-  fill_rect(image, box.x, box.y + box.height - 1, box.x + box.width, box.y + box.height, kBoxBorder);
-  fill_rect(image, box.x, box.y + 1, box.x + 1, box.y + box.height - 1, kBoxBorder);
-  fill_rect(image, box.x + box.width - 1, box.y + 1, box.x + box.width, box.y + box.height - 1, kBoxBorder);
+  fill_rect(cr, box.x, box.y, box.x + box.width, box.y + box.height, kBoxFill);
+  fill_rect(cr, box.x, box.y, box.x + box.width, box.y + 1, kBoxBorder);
+  fill_rect(cr, box.x, box.y + box.height - 1, box.x + box.width, box.y + box.height, kBoxBorder);
+  fill_rect(cr, box.x, box.y + 1, box.x + 1, box.y + box.height - 1, kBoxBorder);
+  fill_rect(cr, box.x + box.width - 1, box.y + 1, box.x + box.width, box.y + box.height - 1, kBoxBorder);
 
   // Swatches are clipped to the box, which itself stays inside the plot area unless it is too big to fit.
-  CoverageMask mask(box.x + 1, box.y + 1, box.width - 2, box.height - 2);
+  cairo_save(cr);
+  cairo_rectangle(cr, box.x + 1, box.y + 1, box.width - 2, box.height - 2);
+  cairo_clip(cr);
   const double centre_offset = (text.ascent(font_px) - text.descent(font_px)) / 2.0;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const double centre_y = box.y + kPadding + (static_cast<double>(i) + 0.5) * row_height;
-    draw_swatch(mask, entries[i], box.x + kPadding, centre_y, row_height);
-    mask.composite(image, entries[i].color);
+    draw_swatch(cr, entries[i], box.x + kPadding, centre_y, row_height);
     const int baseline = static_cast<int>(std::lround(centre_y + centre_offset));
-    draw_text(image, text, entries[i].label, font_px, box.x + kPadding + kSwatchWidth + kSwatchGap, baseline,
+    text.draw(entries[i].label, font_px, box.x + kPadding + kSwatchWidth + kSwatchGap, baseline,
               Align::Left, kTextColor);
   }
+  cairo_restore(cr);
 }
 
 }  // namespace trellis::plot

@@ -3,6 +3,8 @@
 // box inside the plot area. Nine positions are tried, in matplotlib's "best" order starting top right, and the
 // one covering the fewest data pixels wins.
 
+#include <cairo.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,7 +28,7 @@ struct LegendEntry {
 std::vector<LegendEntry> legend_entries(const Panel& panel, const std::vector<Color>& series_colors);
 
 // `occupancy` marks the data pixels of the plot area (one byte per pixel, row-major).
-void draw_legend(Image& image, TextRenderer& text, const std::vector<LegendEntry>& entries,
+void draw_legend(cairo_t* cr, Text& text, const std::vector<LegendEntry>& entries,
                  const PanelGeometry& geometry, const std::vector<std::uint8_t>& occupancy, int font_px);
 
 }  // namespace trellis::plot

@@ -1,15 +1,17 @@
-// Whole figures, checked through the PNG file: written with write_png, read back with the test's own decoder,
-// then inspected pixel by pixel at positions computed from the reported panel geometry.
+// Whole figures, checked through the PNG file: written with write_figure, read back with Cairo's PNG reader,
+// then inspected pixel by pixel, within colour tolerances, at positions computed from the reported panel geometry.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
 #include <stdexcept>
 
 #include "io/plot/figure.h"
-#include "io/plot/png_encoder.h"
-#include "tests/plot/png_reader.h"
+#include "tests/plot/rendered_png.h"
 
 namespace trellis::plot {
 namespace {
@@ -21,23 +23,25 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::path(::testing::TempDir()) / ("trellis_plot_" + name + ".png")).string();
 }
 
+using test_support::RenderedPng;
+using test_support::Rgb;
+
 struct Written {
-  Image image;                        // decoded from the file
-  std::vector<PanelGeometry> panels;  // from render()
+  RenderedPng image;                  // read back from the file
+  std::vector<PanelGeometry> panels;  // from figure_geometry()
 };
 
 Written write_and_read(const Figure& figure, const std::string& name) {
   const std::string path = temp_path(name);
-  write_png(figure, path);
-  Written written{test_support::decode_png(test_support::read_file(path)), render(figure).panels};
+  write_figure(figure, path, Format::Png);
+  Written written{test_support::read_png(path), figure_geometry(figure).panels};
   std::filesystem::remove(path);
   return written;
 }
 
-bool is_colour(const Image& image, int x, int y, Color c, int tolerance = 60) {
-  const std::uint8_t* p = image.pixel(x, y);
-  return std::abs(p[0] - c.r) <= tolerance && std::abs(p[1] - c.g) <= tolerance &&
-         std::abs(p[2] - c.b) <= tolerance;
+bool is_colour(const RenderedPng& image, int x, int y, Color c, int tolerance = 60) {
+  const Rgb& p = image.pixel(x, y);
+  return std::abs(p.r - c.r) <= tolerance && std::abs(p.g - c.g) <= tolerance && std::abs(p.b - c.b) <= tolerance;
 }
 
 int row_of(const PanelGeometry& g, double y) { return static_cast<int>(std::floor(g.y_to_pixel(y))); }
@@ -149,7 +153,15 @@ TEST(PlotRender, EmptyThingsRender) {
   EXPECT_GT(out.image.height, 0);
 }
 
-TEST(PlotRender, SameFigureSameBytesAndTheFileIsTheRendering) {
+// The file's bytes; in SVG with Cairo's surface counter (<g id="surface12">, which counts the surfaces a process
+// has made) blanked, since two figures drawn in one process get different ones.
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return std::regex_replace(bytes, std::regex("id=\"surface[0-9]+\""), "id=\"surface\"");
+}
+
+TEST(PlotRender, SameFigureSameBytesInEveryFormat) {
   Figure figure;
   figure.title = "determinism";
   Panel panel;
@@ -166,27 +178,17 @@ TEST(PlotRender, SameFigureSameBytesAndTheFileIsTheRendering) {
   panel.bands.push_back({10, 20, with_alpha(kTab10[1], 50), "scaling active"});
   figure.panels.push_back(panel);
 
-  write_png(figure, temp_path("first"));
-  write_png(figure, temp_path("second"));
-  const auto first = test_support::read_file(temp_path("first"));
-  const auto second = test_support::read_file(temp_path("second"));
-  EXPECT_EQ(first, second);
-  EXPECT_EQ(first, encode_png(render(figure).image));
-  EXPECT_EQ(test_support::decode_png(first).rgba, render(figure).image.rgba);
-  std::filesystem::remove(temp_path("first"));
-  std::filesystem::remove(temp_path("second"));
-}
-
-TEST(PlotRender, MissingFontNamesThePathAndThePackage) {
-  Figure figure;
-  figure.font_path = "/nonexistent/DejaVuSans.ttf";
-  try {
-    render(figure);
-    FAIL() << "expected an exception";
-  } catch (const std::runtime_error& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("/nonexistent/DejaVuSans.ttf"), std::string::npos) << message;
-    EXPECT_NE(message.find("fonts-dejavu-core"), std::string::npos) << message;
+  for (Format format : {Format::Png, Format::Svg, Format::Pdf}) {
+    const std::string first = temp_path(std::string("first.") + format_name(format));
+    const std::string second = temp_path(std::string("second.") + format_name(format));
+    write_figure(figure, first, format);
+    write_figure(figure, second, format);
+    const std::string bytes = file_bytes(first);
+    EXPECT_GT(bytes.size(), 1000u) << format_name(format);
+    EXPECT_TRUE(bytes == file_bytes(second)) << format_name(format) << " files differ";
+    EXPECT_FALSE(std::filesystem::exists(first + ".partial")) << format_name(format);
+    std::filesystem::remove(first);
+    std::filesystem::remove(second);
   }
 }
 
@@ -197,7 +199,7 @@ TEST(PlotRender, InconsistentSeriesNameThePanelAndTheSeries) {
   panel.series.push_back({{0, 1, 2}, {0, 1}, "u"});
   figure.panels.push_back(panel);
   try {
-    render(figure);
+    figure_geometry(figure);
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
@@ -205,13 +207,13 @@ TEST(PlotRender, InconsistentSeriesNameThePanelAndTheSeries) {
     EXPECT_NE(message.find("'u'"), std::string::npos) << message;
   }
   figure.panels[0].series[0] = {{0, 1}, {0, 1}, "u", std::nullopt, -1.0};
-  EXPECT_THROW(render(figure), std::invalid_argument);
+  EXPECT_THROW(figure_geometry(figure), std::invalid_argument);
 }
 
 TEST(PlotRender, UnwriteablePathIsNamed) {
   Figure figure;
   try {
-    write_png(figure, "/nonexistent-trellis-dir/out.png");
+    write_figure(figure, "/nonexistent-trellis-dir/out.png", Format::Png);
     FAIL() << "expected an exception";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("/nonexistent-trellis-dir/out.png"), std::string::npos);
@@ -275,13 +277,13 @@ TEST(PlotRender, BandsShadeTheirIntervalOnly) {
   const Written out = write_and_read(figure, "bands");
   const PanelGeometry& g = out.panels.at(0);
   const int row = row_of(g, 0.55);
-  const std::uint8_t* inside = out.image.pixel(column_of(g, 3.1), row);
-  EXPECT_GT(inside[1], inside[0] + 40);
-  const std::uint8_t* outside = out.image.pixel(column_of(g, 7.1), row);
-  EXPECT_EQ(outside[0], 255);
-  EXPECT_EQ(outside[1], 255);
-  const std::uint8_t* open_band = out.image.pixel(g.x, row);
-  EXPECT_GT(open_band[2], open_band[0] + 40);
+  const Rgb& inside = out.image.pixel(column_of(g, 3.1), row);
+  EXPECT_GT(inside.g, inside.r + 40);
+  const Rgb& outside = out.image.pixel(column_of(g, 7.1), row);
+  EXPECT_GE(outside.r, 250);
+  EXPECT_GE(outside.g, 250);
+  const Rgb& open_band = out.image.pixel(g.x, row);
+  EXPECT_GT(open_band.b, open_band.r + 40);
 }
 
 TEST(PlotRender, DashedLinesHaveGapsAndSolidLinesDoNot) {
@@ -333,8 +335,8 @@ TEST(PlotRender, LegendMovesAwayFromTheData) {
   int border_pixels = 0;
   for (int y = g.y; y < g.y + g.height; ++y) {
     for (int x = g.x; x < g.x + g.width; ++x) {
-      const std::uint8_t* p = out.image.pixel(x, y);
-      if (p[0] != 200 || p[1] != 200 || p[2] != 200) continue;  // the legend box border colour
+      const Rgb& p = out.image.pixel(x, y);
+      if (p.r != 200 || p.g != 200 || p.b != 200) continue;  // the legend box border colour
       ++border_pixels;
       EXPECT_GT(y, g.y + g.height / 2) << "legend over the data at " << x << "," << y;
       EXPECT_LT(x, g.x + g.width / 2) << "legend not in the lower left at " << x << "," << y;
@@ -362,7 +364,7 @@ TEST(PlotRender, PanelHeightOverrideAndTextInk) {
   auto dark_pixels_in = [&](int x0, int y0, int x1, int y1) {
     int count = 0;
     for (int y = y0; y < y1; ++y) {
-      for (int x = x0; x < x1; ++x) count += out.image.pixel(x, y)[0] < 120;
+      for (int x = x0; x < x1; ++x) count += out.image.pixel(x, y).r < 120;
     }
     return count;
   };

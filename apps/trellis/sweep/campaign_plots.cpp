@@ -7,7 +7,6 @@
 
 #include "apps/trellis/sweep/run_table.h"
 #include "io/plot/figure.h"
-#include "runtime/output_file.h"
 
 namespace trellis::sweep {
 namespace {
@@ -102,8 +101,8 @@ void write_campaign_plots(const Campaign& c, const std::string& table, const std
     }
     const std::string path = (fs::path(dir) / cp.file).string();
     fs::create_directories(fs::path(path).parent_path());
-    plot::write_png(f, partial_path(path));
-    commit_partial(path);
+    // The campaign loader accepts .png names only; write_figure() itself goes through PATH.partial.
+    plot::write_figure(f, path, plot::Format::Png);
   }
 }
 
