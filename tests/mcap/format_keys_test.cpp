@@ -36,13 +36,13 @@ TEST(FormatKeys, LogFormatsAreCheckedWhereWritten) {
   EXPECT_EQ(load_graph_text(kGraph, "g", ".").log_formats, (std::vector<std::string>{"csv"}));
   const auto unknown = errors_of(kGraph + "log: {formats: [csv, bag]}\n");
   ASSERT_EQ(unknown.size(), 1u);
-  EXPECT_EQ(unknown[0], "4:23: 'log' formats: 'bag' is not one of csv, mcap");
+  EXPECT_EQ(unknown[0], "4:22: 'log' formats: 'bag' is not one of csv, mcap");
   const auto no_csv = errors_of(kGraph + "log: {formats: [mcap]}\n");
   ASSERT_EQ(no_csv.size(), 1u);
   EXPECT_NE(no_csv[0].find("4:16: 'log' formats: signals.csv is always written"), std::string::npos) << no_csv[0];
   const auto twice = errors_of(kGraph + "log: {formats: [csv, csv]}\n");
   ASSERT_EQ(twice.size(), 1u);
-  EXPECT_EQ(twice[0], "4:23: 'log' formats: 'csv' is listed twice");
+  EXPECT_EQ(twice[0], "4:22: 'log' formats: 'csv' is listed twice");
   const auto scalar = errors_of(kGraph + "log: {formats: mcap}\n");
   ASSERT_EQ(scalar.size(), 1u);
   EXPECT_NE(scalar[0].find("4:16: 'log' formats is a list of one or more of: csv, mcap"), std::string::npos) << scalar[0];
@@ -56,7 +56,7 @@ TEST(FormatKeys, PlotFormatsNameTheFilesWritten) {
   EXPECT_EQ(figure_files(by_extension.plots[0]), (std::vector<std::string>{"a.pdf"}));
   const auto bad = errors_of(plot("lambda.png", "[png, gif]"));
   ASSERT_EQ(bad.size(), 1u);
-  EXPECT_EQ(bad[0], "6:21: plot 'lambda.png': 'formats': 'gif' is not one of png, svg, pdf");
+  EXPECT_EQ(bad[0], "6:20: plot 'lambda.png': 'formats': 'gif' is not one of png, svg, pdf");
 }
 
 TEST(FormatKeys, CommandLineListsAreParsedStrictly) {
