@@ -12,12 +12,20 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# exp2a: structured obstacle records and every controller port the graph logs; exp7 (the CBF table graph).
-for graph in graphs/exp2a.yaml graphs/exp7.yaml; do
-  name=$(basename "$graph" .yaml)
-  nice -n 10 "$trellis" run "$graph" -o "$work/$name" -q --no-plots --log-format csv,mcap --set clock.duration=12
-  node "$reader_dir/read_mcap.mjs" "$work/$name/signals.mcap" "$work/$name/signals.csv"
-done
+# exp2a for 60 s: structured obstacle records, every port the graph logs, and about 3.5 MB, so that the reader
+# follows several chunks through their indexes; exp7 (the CBF table graph) in one chunk.
+nice -n 10 "$trellis" run graphs/exp2a.yaml -o "$work/exp2a" -q --no-plots --log-format csv,mcap --set clock.duration=60
+node "$reader_dir/read_mcap.mjs" "$work/exp2a/signals.mcap" "$work/exp2a/signals.csv" 3
+nice -n 10 "$trellis" run graphs/exp7.yaml -o "$work/exp7" -q --no-plots --log-format csv,mcap --set clock.duration=12
+node "$reader_dir/read_mcap.mjs" "$work/exp7/signals.mcap" "$work/exp7/signals.csv"
+
+# The comparison can fail: one value changed in a copy of the CSV is caught.
+sed '5s/,[^,]*$/,12345.5/' "$work/exp7/signals.csv" >"$work/exp7/changed.csv"
+if node "$reader_dir/read_mcap.mjs" "$work/exp7/signals.mcap" "$work/exp7/changed.csv" 2>"$work/changed.err"; then
+  echo "read_back: a changed CSV value was not noticed" >&2
+  exit 1
+fi
+echo "read_back: a changed value is caught: $(head -1 "$work/changed.err")"
 
 # The graph's own log: formats key gives the same file as the option.
 mkdir -p "$work/yaml"

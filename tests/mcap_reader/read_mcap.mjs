@@ -1,5 +1,5 @@
 // Reads a trellis signals.mcap with the official MCAP library (@mcap/core, not written by this project) and
-// compares every message with signals.csv. Usage: node read_mcap.mjs DIR/signals.mcap DIR/signals.csv
+// compares every message with signals.csv. Usage: node read_mcap.mjs DIR/signals.mcap DIR/signals.csv [MIN_CHUNKS]
 //
 // Checked: the stream reader parses every record with chunk CRCs validated; the indexed reader (summary CRC
 // validated by @mcap/core) finds the same messages through the chunk and message indexes; the data section CRC
@@ -11,7 +11,8 @@ import { crc32 } from "@foxglove/crc";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { readFileSync } from "node:fs";
 
-const [mcapPath, csvPath] = process.argv.slice(2);
+const [mcapPath, csvPath, minChunksArg] = process.argv.slice(2);
+const minChunks = Number(minChunksArg ?? 1);
 if (!mcapPath || !csvPath) {
   console.error("usage: node read_mcap.mjs FILE.mcap signals.csv");
   process.exit(2);
@@ -54,7 +55,7 @@ const readable = {
 const indexed = await McapIndexedReader.Initialize({ readable });
 const indexedMessages = [];
 for await (const message of indexed.readMessages()) indexedMessages.push(message);
-check(indexed.chunkIndexes.length > 0, "no chunk indexes");
+check(indexed.chunkIndexes.length >= minChunks, `${indexed.chunkIndexes.length} chunks, expected at least ${minChunks}`);
 check(indexedMessages.length === streamed.messages.length,
       `indexed reader found ${indexedMessages.length} messages, stream reader ${streamed.messages.length}`);
 check(indexed.statistics !== undefined && indexed.statistics.messageCount === BigInt(streamed.messages.length),
