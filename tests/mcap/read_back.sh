@@ -42,9 +42,9 @@ ln -s /dev/full "$work/full/signals.mcap.partial"
 status=0
 nice -n 10 "$trellis" run graphs/exp7.yaml -o "$work/full" -q --no-plots --log-format csv,mcap \
   --set clock.duration=3 2>"$work/full.err" || status=$?
-if [ "$status" -ne 3 ] || [ -e "$work/full/signals.mcap" ] || ! grep -q "run failed.*signals.mcap" "$work/full.err"; then
+if [ "$status" -ne 3 ] || [ -e "$work/full/signals.mcap" ] || ! grep -q "cannot write.*signals.mcap" "$work/full.err"; then
   echo "read_back: a run whose MCAP log cannot be written exited $status (expected 3):" >&2
   cat "$work/full.err" >&2
   exit 1
 fi
-echo "read_back: an unwritable signals.mcap fails the run: $(grep -m1 "run failed" "$work/full.err")"
+echo "read_back: an unwritable signals.mcap fails the run: $(grep -m1 "cannot write" "$work/full.err")"
