@@ -7,3 +7,5 @@ add_test(NAME mcap_reader.RunReadBackByMcapCoreEqualsCsv
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/read_back.sh $<TARGET_FILE:trellis>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(mcap_reader.RunReadBackByMcapCoreEqualsCsv PROPERTIES LABELS mcap TIMEOUT 300)
+trellis_test(mcap_allocations_test SOURCES mcap_allocations_test.cpp
+             LIBS trellis_runtime trellis_blocks trellis_allocation_counter LABELS mcap)
