@@ -16,5 +16,5 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # The plots' font is opened by path (io/plot/figure.h), not linked.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "cmake, g++, libeigen3-dev, libyaml-cpp-dev, libsundials-dev, zlib1g-dev, libfreetype-dev, cyclonedds-dev")
+    "cmake, g++, libeigen3-dev, libyaml-cpp-dev, libsundials-dev, libcairo2-dev, libssl-dev, cyclonedds-dev")
 include(CPack)
