@@ -19,6 +19,14 @@ std::string SourceLoc::str() const {
   return file + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 
+void DiagnosticSink::error(SourceLoc where, std::string message) {
+  for (const Diagnostic& d : diagnostics_) {
+    if (d.message == message && d.where.file == where.file && d.where.line == where.line && d.where.column == where.column)
+      return;
+  }
+  diagnostics_.push_back({std::move(where), std::move(message)});
+}
+
 GraphError::GraphError(std::vector<Diagnostic> diagnostics)
     : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
 

@@ -37,7 +37,8 @@ class GraphError : public std::runtime_error {
 // Collects diagnostics during one stage of checking; throws them together at the end of the stage.
 class DiagnosticSink {
  public:
-  void error(SourceLoc where, std::string message) { diagnostics_.push_back({std::move(where), std::move(message)}); }
+  // The same error at the same place is kept once (two wires into a missing block, say, are one fault).
+  void error(SourceLoc where, std::string message);
   bool empty() const { return diagnostics_.empty(); }
   std::size_t size() const { return diagnostics_.size(); }
   void throw_if_any() const {

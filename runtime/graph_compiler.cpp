@@ -3,7 +3,10 @@
 // (graph_compiler_order.cpp), resolves sample times (graph_compiler_rates.cpp), and binds each block to contiguous
 // buffers. Each stage reports all of its problems at once, with file:line:column.
 
+#include <fnmatch.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -17,6 +20,12 @@
 
 namespace trellis {
 namespace {
+
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -324,12 +333,20 @@ int Compiler::block_named(const std::string& name, const SourceLoc& loc) {
 
 void Compiler::connect() {
   std::map<std::pair<int, int>, const WireSpec*> writer_of;
+  fed_by_failed_.resize(g_->blocks.size());
+  for (std::size_t b = 0; b < g_->blocks.size(); ++b) fed_by_failed_[b].assign(g_->blocks[b].in_width.size(), false);
   for (const WireSpec& w : spec_.wires) {
     const int from = block_named(w.from.block, w.from.loc);
     const int to = block_named(w.to.block, w.to.loc);
-    if (from < 0 || to < 0 || failed_[from] || failed_[to]) continue;
-    const CompiledBlock& src = g_->blocks[from];
+    if (from < 0 || to < 0 || failed_[to]) continue;
     const CompiledBlock& dst = g_->blocks[to];
+    if (failed_[from]) {
+      // Its writer was reported where it failed; the input is not "unconnected", and what follows from its width
+      // is not reported either (see failure_follows_wires()).
+      if (const int in = index_of_input(dst.decl, w.to.port); in >= 0) fed_by_failed_[to][in] = true;
+      continue;
+    }
+    const CompiledBlock& src = g_->blocks[from];
     const int out = index_of_output(src.decl, w.from.port);
     if (out < 0) {
       const bool is_input = index_of_input(src.decl, w.from.port) >= 0;
@@ -426,6 +443,46 @@ void Compiler::check_resolved() {
   }
 }
 
+// Logs every output whose "block.port" matches the pattern's glob (a pattern without '.' is over block names:
+// all their outputs); false when none does.
+bool Compiler::log_pattern(const LogPattern& p, const std::function<void(const PortRef&)>& log) {
+  const std::string glob = p.pattern.find('.') == std::string::npos ? p.pattern + ".*" : p.pattern;
+  bool matched = false;
+  for (const CompiledBlock& b : g_->blocks) {
+    for (const OutputDecl& out : b.decl.outputs()) {
+      if (::fnmatch(glob.c_str(), (b.name + "." + out.name).c_str(), 0) != 0) continue;
+      matched = true;
+      log(PortRef{b.name, out.name, 0, -1, false, p.loc});
+    }
+  }
+  return matched;
+}
+
+// A metric over a window the run never reaches would reduce no sample (it used to say null): an error at the
+// bound that puts it outside [0, clock.duration].
+bool Compiler::window_within_run(const MetricSpec& m) {
+  if (m.until_time && *m.until_time < 0) {
+    sink_.error(m.until_loc, "metric '" + m.name + "': its window ends at until = " + number_text(*m.until_time) +
+                                 " s, before the run starts at 0 s; it would reduce no sample");
+    return false;
+  }
+  if (g_->runs_forever || !m.from_time) return true;
+  const double duration = g_->duration.to_double();
+  if (*m.from_time <= duration) return true;
+  const std::string why = "metric '" + m.name + "': its window starts at from = " + number_text(*m.from_time) +
+                          " s, after the run ends (clock.duration = " + number_text(duration) + " s)";
+  // A duration from the command line (--set clock.duration=...: a shortened look at a long experiment) keeps
+  // the metric, null in metrics.json, with a warning; a graph file that contradicts itself is an error.
+  const auto duration_spec = spec_.clock.find("duration");
+  if (duration_spec != spec_.clock.end() && duration_spec->second.loc.line == 0) {
+    g_->warnings.push_back(m.from_loc.str() + ": warning: " + why + " by " + duration_spec->second.loc.str() +
+                           "; its value is null");
+    return true;
+  }
+  sink_.error(m.from_loc, why + "; it would reduce no sample (lengthen the run, or remove the metric in a variant)");
+  return false;
+}
+
 void Compiler::outputs_used_by_log_and_metrics() {
   std::set<std::string> logged;
   auto log = [&](const PortRef& ref) -> std::optional<ResolvedSignal> {
@@ -442,6 +499,24 @@ void Compiler::outputs_used_by_log_and_metrics() {
     }
   };
   for (const PortRef& r : spec_.logged) log(r);
+  // A pattern adds the elements not logged yet: what an entry logged under an export's name ("controller.u")
+  // is not logged again under the inner block's ("controller/blend.u").
+  std::set<int> offsets;
+  for (const LoggedColumn& c : g_->log_columns) offsets.insert(c.offset);
+  auto log_new = [&](const PortRef& ref) {
+    const ResolvedSignal r = g_->resolve_signal(ref);  // an output that exists: resolve cannot fail
+    for (int i = 0; i < r.width; ++i) {
+      if (!offsets.insert(r.offset + i).second) continue;
+      logged.insert(r.column(i));
+      g_->log_columns.push_back({r.column(i), r.offset + i});
+    }
+  };
+  for (const LogPattern& p : spec_.log_patterns) {
+    if (!log_pattern(p, log_new)) {
+      sink_.error(p.loc, "log pattern '" + excerpt(p.pattern) + "' matches no output of any block (patterns are "
+                         "globs over 'block.port', or over block names: 'robot.*', 'controller/*', all)");
+    }
+  }
   for (const PlotSpec& p : spec_.plots) {
     for (const PanelSpec& panel : p.panels) {
       for (const SeriesSpec& s : panel.series) {
@@ -476,6 +551,7 @@ void Compiler::outputs_used_by_log_and_metrics() {
                                       m.signal.port + "[0]'");
         continue;
       }
+      if (!window_within_run(m)) continue;
       CompiledMetric compiled{m.name, offset, r->second, m.from_time.value_or(-1e300), m.until_time.value_or(1e300)};
       if (m.gate) {
         const auto [gate_offset, gate_width] = g_->resolve_output(m.gate->signal);
@@ -506,9 +582,11 @@ int CompiledGraph::find_block(const std::string& n) const {
 
 ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
   PortRef ref = given;
+  int export_begin = 0;  // where the exported port starts in the block's output
   if (const auto alias = spec.output_aliases.find(given.block + "." + given.port); alias != spec.output_aliases.end()) {
     ref = alias->second;  // a subsystem's exported output: compose the slices, carry the names
     ref.loc = given.loc;
+    if (alias->second.sliced) export_begin = alias->second.begin;
     if (alias->second.named() && (given.sliced || given.named())) {
       throw GraphError(given.loc, "'" + given.str() + "' selects within '" + alias->second.str() +
                                       "', an exported selection by name; export the whole port to select within it");
@@ -544,7 +622,8 @@ ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
   const auto sel = select_in(cb.out_layout[o], cb.out_width[o], ref.sliced ? ref.begin : 0, ref.sliced ? ref.end : -1,
                              ref.record, ref.field, why);
   if (!sel) throw GraphError(ref.loc, (ref.named() ? "'" : "element selection '") + ref.str() + "' " + why);
-  return {cb.name, ref.port, cb.out_offset[o] + sel->begin, sel->begin, sel->end - sel->begin, sel->layout};
+  return {cb.name,       ref.port,     cb.out_offset[o] + sel->begin, sel->begin, sel->end - sel->begin,
+          sel->layout,   given.block + "." + given.port, sel->begin - export_begin};
 }
 
 std::pair<int, int> CompiledGraph::resolve_output(const PortRef& ref) const {

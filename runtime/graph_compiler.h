@@ -4,6 +4,7 @@
 // graph_compiler_order.cpp (execution order and algebraic loops), graph_compiler_rates.cpp (sample times and the
 // base period). The interface for users is compiled_graph.h.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -54,6 +55,7 @@ class Compiler {
   void instantiate();
   void connect();
   void resolve_widths();
+  void failure_follows_wires();
   void check_inputs();
   bool resolve_wire(Wire& w);
   void check_layouts();
@@ -62,6 +64,8 @@ class Compiler {
   void bind();
   void check_resolved();
   void outputs_used_by_log_and_metrics();
+  bool log_pattern(const LogPattern& p, const std::function<void(const PortRef&)>& log);
+  bool window_within_run(const MetricSpec& m);
 
   std::optional<SampleTime> parse_sample_time(const ValueSpec& v);
   std::optional<Rational> rational_setting(const ValueSpec& v, const char* what, bool positive);
@@ -75,6 +79,9 @@ class Compiler {
   std::unique_ptr<CompiledGraph> g_;
   std::vector<Wire> wires_;
   std::vector<bool> failed_;  // blocks that could not be built: their wires are not checked
+  // By block and input: fed by a failed block, directly or through outputs whose width follows such an input.
+  // Errors about these inputs (unconnected, width unknown) only follow from the failure and are not reported.
+  std::vector<std::vector<bool>> fed_by_failed_;
   std::optional<Rational> base_period_setting_;
   std::optional<Rational> log_period_setting_;
   SourceLoc base_period_loc_, log_period_loc_;

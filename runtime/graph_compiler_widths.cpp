@@ -47,6 +47,25 @@ void Compiler::check_layouts() {
   }
 }
 
+// A failed block's consequences, followed downstream: an output whose width follows an input fed by a failed
+// block has no width either, so the inputs it is wired to count as fed by the failure too (a fixed point; each
+// input is marked once).
+void Compiler::failure_follows_wires() {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (const Wire& w : wires_) {
+      if (fed_by_failed_[w.to_block][w.to_port] || w.resolved) continue;
+      const CompiledBlock& src = g_->blocks[w.from_block];
+      const int from_input = src.decl.outputs()[w.from_port].width_of_input;
+      if (from_input >= 0 && fed_by_failed_[w.from_block][from_input]) {
+        fed_by_failed_[w.to_block][w.to_port] = true;
+        changed = true;
+      }
+    }
+  }
+}
+
 void Compiler::resolve_widths() {
   // An optional input of inherited width that nothing drives is absent: 0 wide (check_inputs() reports an output
   // that would take its width from it).
@@ -97,6 +116,7 @@ void Compiler::resolve_widths() {
     if (dst < 0) dst = w.end - w.begin;
     pass_widths_on(w.to_block);
   }
+  failure_follows_wires();
   for (std::size_t i = 0; i < wires_.size(); ++i) {
     Wire& w = wires_[i];
     if (slice_reported[i] || !w.resolved) continue;
@@ -121,7 +141,7 @@ void Compiler::resolve_widths() {
       }
     }
     for (std::size_t i = 0; i < cb.in_width.size(); ++i) {
-      if (cb.in_width[i] < 0 && cb.in_writer[i] >= 0)
+      if (cb.in_width[i] < 0 && cb.in_writer[i] >= 0 && !fed_by_failed_[b][i])
         sink_.error(cb.loc, "cannot infer the width of input '" + cb.name + "." + cb.decl.inputs()[i].name +
                                 "': it is wired in a loop of blocks whose widths follow their inputs");
     }
@@ -134,7 +154,7 @@ void Compiler::check_inputs() {
     if (failed_[b]) continue;
     for (std::size_t i = 0; i < cb.decl.inputs().size(); ++i) {
       const InputDecl& in = cb.decl.inputs()[i];
-      if (cb.in_writer[i] >= 0) continue;
+      if (cb.in_writer[i] >= 0 || fed_by_failed_[b][i]) continue;
       if (!in.optional) {
         sink_.error(cb.loc, "input '" + cb.name + "." + in.name + "' (" + cb.type->name + ", " +
                                 (in.width > 0 ? std::to_string(in.width) + " wide" : std::string("of any width")) +

@@ -54,6 +54,9 @@ void Loader::load_top(const YAML::Node& root, const std::string& file, const std
   include_stack_.push_back(file_key(file));
   if (root.IsMap() && root["base"]) load_base(root, file, base_dir);
   parse_unit(root, file, base_dir, "", /*top=*/true, nullptr);
+  // A variant is a graph of its own: without a name of its own it goes by its file's, not its base's, so that its
+  // run folder (out/<name>) and metrics.json never pass for the base's.
+  if (root.IsMap() && root["base"] && !root["name"]) g_.name = fs::path(file).stem().string();
   resolve_exported_refs();
 }
 
@@ -64,7 +67,7 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
                                         yaml_type_name(root));
     return;
   }
-  static const std::set<std::string> top_keys = {"name", "description", "base", "remove", "clock", "solver", "seed",
+  static const std::set<std::string> top_keys = {"name", "description", "base", "remove", "splice", "clock", "solver", "seed",
                                                  "params", "blocks", "wires", "log", "metrics", "plots", "inputs",
                                                  "outputs"};
   static const std::set<std::string> sub_keys = {"name", "description", "params", "blocks", "wires", "log", "inputs",
@@ -79,6 +82,9 @@ void Loader::parse_unit(const YAML::Node& root, const std::string& file, const s
       parse_settings(root["solver"], file, g_.solver, {"type", "method", "table", "rtol", "atol", "max_step", "substeps"}, "solver");
     if (root["seed"]) g_.seed = ValueSpec{root["seed"], loc_of(root["seed"], file)};
   }
+  for (const char* key : {"remove", "splice"})
+    if (top && root[key] && !root["base"])
+      sink_.error(loc_of(root[key], file), std::string("'") + key + "' changes a base graph; this file names none ('base:')");
   if (root["params"]) parse_params(root["params"], file, prefix);
   if (!root["blocks"]) {
     if (!top || !root["base"]) sink_.error(loc_of(root, file), "the graph has no 'blocks' map");
@@ -326,13 +332,39 @@ void Loader::parse_log(const YAML::Node& log, const std::string& file, const std
     }
     if (!signals) return;
   }
+  if (signals.IsScalar()) {  // `log: all`, `log: {signals: "robot.*"}`
+    add_log_entry(signals.Scalar(), loc_of(signals, file), prefix);
+    return;
+  }
   if (!signals.IsSequence()) {
-    sink_.error(loc_of(signals, file), std::string("'log' lists signals 'block.port', found ") + yaml_type_name(signals));
+    sink_.error(loc_of(signals, file), std::string("'log' lists signals 'block.port' (or patterns such as 'robot.*', "
+                                                   "or all), found ") + yaml_type_name(signals));
     return;
   }
   for (const YAML::Node& s : signals) {
-    if (auto r = ref_of(s, file, prefix)) g_.logged.push_back(*r);
+    if (s.IsScalar()) add_log_entry(s.Scalar(), loc_of(s, file), prefix);
+    else text_of(s, file, "a signal 'block.port' or a pattern such as 'robot.*'");
   }
+}
+
+// One signal 'block.port', or a pattern the compiler expands: "all", or any entry with a '*'.
+void Loader::add_log_entry(const std::string& text, const SourceLoc& loc, const std::string& prefix) {
+  if (text == "all" || text.find('*') != std::string::npos) {
+    g_.log_patterns.push_back({prefix + (text == "all" ? "*" : text), loc});
+    return;
+  }
+  std::string why;
+  auto ref = parse_port_ref(text, loc, why);
+  if (!ref) {
+    sink_.error(loc, why);
+    return;
+  }
+  ref->block = prefix + ref->block;
+  g_.logged.push_back(*ref);
+}
+
+void Loader::apply_log_selector(const std::string& selector) {
+  add_log_entry(selector, SourceLoc{"--log " + selector, 0, 0}, "");
 }
 
 void Loader::parse_exports(const YAML::Node& root, const std::string& file, const std::string& prefix, Exports& out) {
@@ -478,6 +510,7 @@ GraphSpec load_root(const YAML::Node& root, const std::string& file, const std::
   loader.load_top(root, file, base_dir);
   for (const auto& f : options.override_files) loader.apply_override_file(f);
   for (const auto& s : options.sets) loader.apply_set(s);
+  for (const auto& s : options.log_selectors) loader.apply_log_selector(s);
   loader.resolve_params();
   sink.throw_if_any();
   if (g.name.empty()) g.name = fs::path(file).stem().string();

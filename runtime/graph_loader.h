@@ -39,6 +39,7 @@ class Loader {
   void apply_override(const std::string& key, const ValueSpec& value, const std::string* scope = nullptr);
   void apply_override_file(const std::string& path);
   void apply_set(const std::string& assignment);
+  void apply_log_selector(const std::string& selector);  // --log: a 'log:' entry of the top-level graph
   // After every override: each `$name` takes its parameter's value, which is checked against a declared range.
   void resolve_params();
 
@@ -74,6 +75,9 @@ class Loader {
   void load_base(const YAML::Node& root, const std::string& file, const std::string& base_dir);
   void erase_blocks(const std::string& name, bool keep_wires_to_name);
   void remove_output(const YAML::Node& entry, const std::string& file);
+  void splice(const YAML::Node& entry, const std::string& file);
+  std::optional<WireSpec> wire_of(const YAML::Node& n, const std::string& file);
+  std::vector<WireSpec>::iterator find_wire(const WireSpec& wire, const SourceLoc& at);
   // The name a file goes by in include_stack_: its canonical path, or the path as given when it has none.
   static std::string file_key(const std::string& path);
   std::optional<YAML::Node> read_yaml(const std::string& path, const SourceLoc& referenced_at, const char* what);
@@ -83,6 +87,7 @@ class Loader {
                      const std::string& base_dir, const std::string& prefix);
   void parse_wires(const YAML::Node& wires, const std::string& file, const std::string& prefix);
   void parse_log(const YAML::Node& log, const std::string& file, const std::string& prefix);
+  void add_log_entry(const std::string& text, const SourceLoc& loc, const std::string& prefix);
   void parse_metrics(const YAML::Node& metrics, const std::string& file);
   std::optional<MetricGateSpec> parse_metric_gate(const YAML::Node& gate, const std::string& file,
                                                   const std::string& metric);

@@ -69,6 +69,8 @@ void Loader::parse_metrics(const YAML::Node& metrics, const std::string& file) {
     };
     if (m["from"] && !(spec.from_time = time_of("from"))) continue;
     if (m["until"] && !(spec.until_time = time_of("until"))) continue;
+    spec.from_loc = m["from"] ? loc_of(m["from"], file) : spec.loc;
+    spec.until_loc = m["until"] ? loc_of(m["until"], file) : spec.loc;
     if (spec.from_time && spec.until_time && *spec.from_time > *spec.until_time) {
       sink_.error(loc_of(m["until"], file), "metric '" + spec.name + "': 'until' is before 'from'");
       continue;

@@ -132,6 +132,7 @@ struct MetricSpec {
   std::string reduce;  // see metrics.h
   std::optional<double> from_time;
   std::optional<double> until_time;
+  SourceLoc from_loc, until_loc;  // where they were written: a window outside the run is an error there
   std::optional<MetricGateSpec> gate;
   SourceLoc loc;
 };
@@ -163,6 +164,14 @@ struct PanelSpec {
   SourceLoc loc;
 };
 
+// A 'log:' entry (or --log) that names many outputs at once: "all" or "*" (every output of every block), a
+// glob over "block.port" ("robot.*", "controller/*.u"), or a glob over block names alone ("controller/*": every
+// output of those blocks). Resolved by the compiler, which knows the blocks' ports.
+struct LogPattern {
+  std::string pattern;  // as written; "all" stands for "*"
+  SourceLoc loc;
+};
+
 struct PlotSpec {
   std::string file;  // PNG name inside the run directory
   std::string title;
@@ -183,6 +192,7 @@ struct GraphSpec {
   std::vector<BlockSpec> blocks;
   std::vector<WireSpec> wires;
   std::vector<PortRef> logged;
+  std::vector<LogPattern> log_patterns;
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;
   std::vector<std::string> files_read;  // every YAML file the graph came from, top-level first
@@ -203,6 +213,7 @@ std::string did_you_mean(const std::vector<std::string>& names);
 struct LoadOptions {
   std::vector<std::string> override_files;  // YAML files of "block.param: value" (applied in order)
   std::vector<std::string> sets;            // "block.param=value", applied after the files
+  std::vector<std::string> log_selectors;   // --log: more signals to log, as a 'log:' entry is written
 };
 
 // Reads a graph file with its includes and applies the overrides. Throws GraphError with every problem found.

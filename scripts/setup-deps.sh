@@ -11,6 +11,8 @@ packages=(
   coinor-libipopt-dev                  # reference solver for the NMPC tests
   zlib1g-dev libfreetype-dev fonts-dejavu-core   # PNG plots
   libopenmpi-dev openmpi-bin           # trellis sweep across an MPI job (optional for the build; tested)
+  libcli11-dev                         # the trellis command line's parser (header-only)
+  graphviz                             # dot: renders `trellis draw` diagrams (and checks them in a test)
 )
 
 missing=()

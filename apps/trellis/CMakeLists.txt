@@ -13,8 +13,11 @@ else()
   message(STATUS "trellis sweep: MPI not found; campaigns split across machines with --shard and sweep merge")
 endif()
 
+# The command line is parsed with CLI11 (header-only, Debian libcli11-dev); `trellis --version` prints the project's.
+find_package(CLI11 CONFIG REQUIRED)
 add_executable(trellis main.cpp commands.cpp params_command.cpp plots.cpp launch.cpp sweep_command.cpp)
-target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings)
+target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings CLI11::CLI11)
+target_compile_definitions(trellis PRIVATE TRELLIS_VERSION="${PROJECT_VERSION}")
 # I/O block libraries (OBJECT libraries, so that their registrations are linked) join when they are built.
 foreach(io_blocks trellis_dds_blocks trellis_driver_blocks)
   if(TARGET ${io_blocks})

@@ -25,7 +25,8 @@ std::unique_ptr<CompiledGraph> load(const Options& o, int& status) {
   }
   try {
     auto graph = compile_graph(load_graph(o.positional[0], o.load));
-    for (const auto& w : graph->warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    if (!o.quiet)
+      for (const auto& w : graph->warnings) std::fprintf(stderr, "%s\n", w.c_str());
     return graph;
   } catch (const GraphError& e) {
     for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
@@ -39,6 +40,15 @@ std::unique_ptr<CompiledGraph> load(const Options& o, int& status) {
     status = kInvalidGraph;
     return nullptr;
   }
+}
+
+// out/<graph name>, and "+<stem>" for each -p file, so that a run with other parameters never overwrites the
+// plain run's folder: `run graphs/exp7.yaml -p graphs/params/cbf_table3.yaml` writes out/exp7+cbf_table3/.
+// (A variant file is a graph of its own, with its own name: see load_top in runtime/graph_loader.cpp.)
+std::string default_output_dir(const CompiledGraph& g, const Options& o) {
+  std::string dir = "out/" + g.name;
+  for (const std::string& file : o.load.override_files) dir += "+" + std::filesystem::path(file).stem().string();
+  return dir;
 }
 
 std::string describe_rates(const CompiledGraph& g) {
@@ -72,7 +82,7 @@ int run_command(const Options& o) {
   int status = kOk;
   auto graph = load(o, status);
   if (!graph) return status;
-  const std::string dir = o.output.empty() ? "out/" + graph->name : o.output;
+  const std::string dir = o.output.empty() ? default_output_dir(*graph, o) : o.output;
   catch_interrupts();
   RunOptions options;
   options.interrupt = &interrupt_signal;
@@ -104,6 +114,7 @@ int check_command(const Options& o) {
   int status = kOk;
   auto graph = load(o, status);
   if (!graph) return status;
+  if (o.quiet) return kOk;
   std::size_t wires = graph->spec.wires.size();
   std::printf("%s: ok: %zu blocks (%s), %zu wires, %zu continuous states, base period %s s, %lld ticks\n",
               graph->name.c_str(), graph->blocks.size(), describe_rates(*graph).c_str(), wires, graph->xc.size(),
@@ -200,7 +211,7 @@ int deploy_command(const Options& o) {
   int status = kOk;
   auto graph = load(o, status);
   if (!graph) return status;
-  const std::string dir = o.output.empty() ? "out/" + graph->name : o.output;
+  const std::string dir = o.output.empty() ? default_output_dir(*graph, o) : o.output;
   struct sigaction action {};
   action.sa_handler = request_stop;
   sigemptyset(&action.sa_mask);

@@ -1,12 +1,11 @@
-// The trellis command line: run, check, params, blocks, draw, deploy, launch.
+// The trellis command line: run, check, params, blocks, draw, deploy, launch, sweep. Parsed with CLI11, one
+// subcommand per command, each with its own --help; docs/cli.md describes every option and the exit statuses.
+
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <string>
 #include <vector>
 
@@ -14,55 +13,26 @@
 
 namespace {
 
-void usage(std::FILE* to) {
-  std::fputs(
-      "usage:\n"
-      "  trellis run GRAPH.yaml [-o DIR] [--set BLOCK.PARAM=VALUE]... [-p PARAMS.yaml]... [--no-plots]\n"
-      "      simulate; writes DIR/signals.csv, DIR/metrics.json, DIR/graph.yaml and the graph's PNG plots\n"
-      "      (DIR defaults to out/<graph name>; an earlier run's files there are removed first). Each file gets its\n"
-      "      name only once whole (until then NAME.partial). SIGINT/SIGTERM stop the run at the next tick, keep\n"
-      "      the log and write metrics.json with \"status\": \"interrupted\"\n"
-      "      --set and -p reach one element of a list parameter too: BLOCK.PARAM[i], BLOCK.PARAM[i][j],\n"
-      "      BLOCK.PARAM[i].FIELD (quote them in a shell)\n"
-      "  trellis check GRAPH.yaml [--set ...] [-p ...]   validate only\n"
-      "  trellis params GRAPH.yaml [--set ...] [-p ...]  every tunable: override path, value, default, unit,\n"
-      "                                                 range and where it was set\n"
-      "  trellis blocks [TYPE]                          list block types, or document one\n"
-      "  trellis draw GRAPH.yaml [-o FILE.dot]          the diagram as Graphviz DOT\n"
-      "  trellis deploy GRAPH.yaml [-o DIR] [--duration S] [--rt-priority N] [--cpu N] [--lock-memory]\n"
-      "      run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration\n"
-      "      passes, or SIGINT/SIGTERM; logs and real-time statistics go to DIR (default out/<graph name>)\n"
-      "  trellis sweep CAMPAIGN.yaml [-o DIR] [--jobs N] [--resume] [--shard I/N] [--samples N] [--graph G]\n"
-      "                [--set ...] [-q]\n"
-      "      a campaign: the campaign's base graph run with parameters from grids and distributions, in N worker\n"
-      "      processes (default: one per core; under mpirun, across the MPI job); writes DIR/runs.csv (a row per\n"
-      "      run, appended as it finishes), summary.json, the campaign's figures (DIR defaults to out/<campaign>).\n"
-      "      --resume continues an interrupted campaign; --shard I/N runs only the runs k with k % N == I;\n"
-      "      --samples replaces the file's samples, --graph its base graph (a variant: another controller, the\n"
-      "      same draws), --set and -p apply to every run (all part of the campaign)\n"
-      "  trellis sweep merge CAMPAIGN.yaml SHARD_DIR... -o DIR   one campaign from its shards (docs/campaigns.md)\n"
-      "  trellis launch FILE.yaml [-o DIR] [--duration S]\n"
-      "      start the deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM,\n"
-      "      stop them in reverse order and report how each ended (docs/deploy.md)\n"
-      "exit status: 0 ok, 1 usage, 2 invalid graph or option value, 3 run failed (a block, the solver, a signal\n"
-      "  that is not finite, or an output that cannot be written), 130 run interrupted by SIGINT, 143 by SIGTERM\n",
-      to);
-}
+using trellis::cli::Options;
+
+constexpr const char* kExitStatus =
+    "exit status: 0 ok, 1 usage, 2 invalid graph or option value, 3 run failed (a block, the solver, a signal\n"
+    "  that is not finite, or an output that cannot be written), 130 run interrupted by SIGINT, 143 by SIGTERM";
 
 // The value of --duration (s, in [0, 1e7]), --rt-priority (SCHED_FIFO, a whole number in [0, 99]; 0 leaves the
 // scheduler alone) or --cpu (a whole number in [0, 1023]); false, with a message, when it is not a number of
 // that range.
-bool read_deploy_option(const std::string& flag, const char* text, trellis::cli::Options& options) {
+bool read_deploy_option(const std::string& flag, const std::string& text, Options& options) {
   char* end = nullptr;
-  const double number = std::strtod(text, &end);
+  const double number = std::strtod(text.c_str(), &end);
   const bool duration = flag == "--duration";
   const double high = duration ? 1e7 : flag == "--cpu" ? 1023 : 99;
-  const bool parsed = end != text && *end == '\0';
+  const bool parsed = !text.empty() && *end == '\0';
   const bool whole = duration || std::floor(number) == number;
   if (!parsed || !(number >= 0 && number <= high) || !whole) {
     std::fprintf(stderr, "trellis: %s takes %s in [0, %g]%s, got '%s'\n", flag.c_str(),
                  duration ? "a number of seconds" : "a whole number", high,
-                 duration ? "" : flag == "--cpu" ? " (a CPU index)" : " (a SCHED_FIFO priority; 0: none)", text);
+                 duration ? "" : flag == "--cpu" ? " (a CPU index)" : " (a SCHED_FIFO priority; 0: none)", text.c_str());
     return false;
   }
   if (duration) options.duration_s = number;
@@ -73,7 +43,7 @@ bool read_deploy_option(const std::string& flag, const char* text, trellis::cli:
 
 // --jobs N (a whole number in [1, 1024]), --shard I/N (0 <= I < N <= 1e6) or --samples N (in [1, 1e9]); false,
 // with a message, otherwise.
-bool read_sweep_option(const std::string& flag, const std::string& text, trellis::cli::Options& options) {
+bool read_sweep_option(const std::string& flag, const std::string& text, Options& options) {
   auto whole = [](const std::string& s, long long high, int& into) {
     char* end = nullptr;
     const long long v = std::strtoll(s.c_str(), &end, 10);
@@ -105,8 +75,126 @@ bool read_sweep_option(const std::string& flag, const std::string& text, trellis
   return false;
 }
 
-// Runs the command named on the command line.
-int dispatch(const std::string& command, const trellis::cli::Options& options) {
+// An option given once per value (`--set a=1 --set b=2`): it never takes the next positional argument too.
+CLI::Option* repeated(CLI::App* command, const std::string& names, std::vector<std::string>& into, const std::string& doc) {
+  return command->add_option(names, into, doc)->allow_extra_args(false);
+}
+
+// The overrides every command that loads a graph takes.
+void add_overrides(CLI::App* command, Options& o) {
+  repeated(command, "-s,--set", o.load.sets,
+           "BLOCK.PARAM=VALUE (also PARAM[i], PARAM[i][j], PARAM[i].FIELD; quote them in a shell)");
+  repeated(command, "-p,--params", o.load.override_files, "a parameter file of 'PATH: VALUE' lines, applied before --set");
+}
+
+void add_log_selection(CLI::App* command, Options& o) {
+  repeated(command, "--log", o.load.log_selectors,
+           "log these signals too: 'block.port', 'block.*', 'sub/*', or 'all' (docs/yaml-reference.md, \"Logging\")");
+}
+
+void add_quiet(CLI::App* command, Options& o) {
+  command->add_flag("-q,--quiet", o.quiet, "print only errors (no warnings, progress or summary line)");
+}
+
+CLI::App* add_graph_command(CLI::App& app, const char* name, const char* doc, Options& o) {
+  CLI::App* command = app.add_subcommand(name, doc);
+  command->add_option("graph", o.positional, "the graph file (GRAPH.yaml)")->required()->expected(1);
+  add_overrides(command, o);
+  return command;
+}
+
+// The raw values of the options whose range the commands' own messages explain (status 2, not 1).
+struct RangedValues {
+  std::string duration, rt_priority, cpu, jobs, shard, samples;
+};
+
+void build(CLI::App& app, Options& o, RangedValues& v) {
+  app.require_subcommand(1);
+  app.footer(kExitStatus);
+  app.set_version_flag("--version", std::string("trellis ") + TRELLIS_VERSION);
+
+  CLI::App* run = add_graph_command(
+      app, "run",
+      "simulate; writes DIR/signals.csv, metrics.json, graph.yaml and the graph's plots (each as NAME.partial until "
+      "whole). SIGINT/SIGTERM stop the run at the next tick, keep the log and write metrics.json with \"status\": "
+      "\"interrupted\"",
+      o);
+  run->add_option("-o,--output", o.output, "the run folder (default out/<graph name>, see docs/cli.md); an earlier "
+                                           "run's files there are removed first");
+  run->add_flag_callback("--no-plots", [&o] { o.plots = false; }, "write no figures");
+  add_log_selection(run, o);
+  add_quiet(run, o);
+
+  CLI::App* check = add_graph_command(app, "check", "validate only: load and compile the graph, run nothing", o);
+  add_log_selection(check, o);
+  add_quiet(check, o);
+
+  add_graph_command(app, "params",
+                    "every tunable: override path, value, default, unit, range and where it was set", o);
+
+  CLI::App* blocks = app.add_subcommand("blocks", "list block types, or document the types named");
+  blocks->add_option("type", o.positional, "block types to document (e.g. math.gain)");
+
+  CLI::App* draw = add_graph_command(app, "draw", "the diagram as Graphviz DOT (dot -Tsvg turns it into a picture)", o);
+  draw->add_option("-o,--output", o.output, "the .dot file to write (default: standard output)");
+  add_quiet(draw, o);
+
+  CLI::App* deploy = add_graph_command(
+      app, "deploy",
+      "run on the wall clock (I/O blocks talk to DDS and drivers) until the graph ends, the duration passes, or "
+      "SIGINT/SIGTERM; logs and real-time statistics go to DIR",
+      o);
+  deploy->add_option("-o,--output", o.output, "the run folder (default out/<graph name>)");
+  deploy->add_option("--duration", v.duration, "seconds before it stops, in [0, 1e7]");
+  deploy->add_option("--rt-priority", v.rt_priority, "SCHED_FIFO priority in [0, 99]; 0 leaves the scheduler alone");
+  deploy->add_option("--cpu", v.cpu, "pin the loop to this CPU, in [0, 1023]");
+  deploy->add_flag("--lock-memory", o.lock_memory, "mlockall: no page faults in the loop");
+  add_log_selection(deploy, o);
+  add_quiet(deploy, o);
+
+  CLI::App* launch = app.add_subcommand(
+      "launch", "start a deployment's processes (trellis deploy each) on one DDS domain, forward SIGINT/SIGTERM, stop "
+                "them in reverse order and report how each ended (docs/deploy.md)");
+  launch->add_option("file", o.positional, "the launch file (FILE.yaml)")->required()->expected(1);
+  launch->add_option("-o,--output", o.output, "each process writes to DIR/<name>/ (default: the file's output)");
+  launch->add_option("--duration", v.duration, "seconds before everything is stopped, in [0, 1e7]");
+
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "a campaign: its base graph run with parameters from grids and distributions, in worker processes "
+               "(under mpirun, across the MPI job); writes DIR/runs.csv, summary.json and the campaign's figures "
+               "(docs/campaigns.md)");
+  sweep->add_option("campaign", o.positional, "the campaign file (CAMPAIGN.yaml)")->expected(1);
+  sweep->add_option("-o,--output", o.output, "the campaign folder (default out/<campaign name>)");
+  sweep->add_option("-j,--jobs", v.jobs, "worker processes in [1, 1024] (default: one per core)");
+  sweep->add_flag("--resume", o.resume, "continue an interrupted campaign in its folder");
+  sweep->add_option("--shard", v.shard, "I/N: run only the runs k with k % N == I (merge them with 'sweep merge')");
+  sweep->add_option("--samples", v.samples, "replace the file's samples per grid point, in [1, 1e9]");
+  sweep->add_option("--graph", o.graph, "replace the campaign's base graph (a variant: another controller, the same draws)");
+  add_overrides(sweep, o);
+  add_quiet(sweep, o);
+  // `sweep merge CAMPAIGN SHARD_DIR... -o DIR`: the command sees "merge" as its first positional.
+  CLI::App* merge = sweep->add_subcommand("merge", "one campaign from its shards' folders (docs/campaigns.md)");
+  merge->add_option("campaign", o.positional, "the campaign file, then the shards' folders")->required();
+  merge->add_option("-o,--output", o.output, "the merged campaign's folder")->required();
+  add_overrides(merge, o);
+  add_quiet(merge, o);
+  merge->callback([&o] { o.positional.insert(o.positional.begin(), "merge"); });
+}
+
+// The ranged options' values, checked; false (with the message) for the first out of range.
+bool read_ranged(const RangedValues& v, Options& o) {
+  const std::pair<const char*, const std::string*> deploy[] = {
+      {"--duration", &v.duration}, {"--rt-priority", &v.rt_priority}, {"--cpu", &v.cpu}};
+  for (const auto& [flag, text] : deploy)
+    if (!text->empty() && !read_deploy_option(flag, *text, o)) return false;
+  const std::pair<const char*, const std::string*> sweep[] = {
+      {"--jobs", &v.jobs}, {"--shard", &v.shard}, {"--samples", &v.samples}};
+  for (const auto& [flag, text] : sweep)
+    if (!text->empty() && !read_sweep_option(flag, *text, o)) return false;
+  return true;
+}
+
+int dispatch(const std::string& command, const Options& options) {
   using namespace trellis::cli;
   if (command == "run") return run_command(options);
   if (command == "check") return check_command(options);
@@ -115,67 +203,33 @@ int dispatch(const std::string& command, const trellis::cli::Options& options) {
   if (command == "draw") return draw_command(options);
   if (command == "launch") return launch_command(options);
   if (command == "sweep") return sweep_command(options);
-  if (command == "deploy") return deploy_command(options);
-  std::fprintf(stderr, "trellis: unknown command '%s'\n", command.c_str());
-  usage(stderr);
-  return kUsage;
+  return deploy_command(options);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace trellis::cli;
-  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
-    usage(argc < 2 ? stderr : stdout);
-    return argc < 2 ? kUsage : kOk;
-  }
-  const std::string command = argv[1];
+  CLI::App app{"trellis: block diagrams of human-robot shared control, simulated and deployed", "trellis"};
   Options options;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* flag) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "trellis: %s needs a value\n", flag);
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    if (a == "-o" || a == "--output" || a == "--set" || a == "-s" || a == "-p" || a == "--params") {
-      const char* v = value(a.c_str());
-      if (!v) return kUsage;
-      if (a == "-o" || a == "--output") options.output = v;
-      else if (a == "-p" || a == "--params") options.load.override_files.push_back(v);
-      else options.load.sets.push_back(v);
-    } else if (a.rfind("--set=", 0) == 0) {
-      options.load.sets.push_back(a.substr(6));
-    } else if (a == "--duration" || a == "--rt-priority" || a == "--cpu") {
-      const char* v = value(a.c_str());
-      if (!v) return kUsage;
-      if (!read_deploy_option(a, v, options)) return kInvalidValue;
-    } else if (a == "--jobs" || a == "-j" || a == "--shard" || a == "--samples") {
-      const char* v = value(a.c_str());
-      if (!v) return kUsage;
-      if (!read_sweep_option(a == "-j" ? "--jobs" : a, v, options)) return kInvalidValue;
-    } else if (a == "--graph") {
-      const char* v = value(a.c_str());
-      if (!v) return kUsage;
-      options.graph = v;
-    } else if (a == "--resume") {
-      options.resume = true;
-    } else if (a == "--lock-memory") {
-      options.lock_memory = true;
-    } else if (a == "--no-plots") {
-      options.plots = false;
-    } else if (a == "-q" || a == "--quiet") {
-      options.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "trellis: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return kUsage;
-    } else {
-      options.positional.push_back(a);
-    }
+  RangedValues ranged;
+  build(app, options, ranged);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // the help of the command it follows, on standard output; status 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "trellis: %s\n", e.what());
+    if (argc < 2) std::fputs(app.help().c_str(), stderr);
+    else std::fputs("(trellis --help lists the commands, trellis COMMAND --help a command's options)\n", stderr);
+    return kUsage;
   }
+  if (!read_ranged(ranged, options)) return kInvalidValue;
+  const std::string command = app.get_subcommands().front()->get_name();
   // The commands report a graph's faults (status 2) and a run's (status 3) themselves; an exception that still
   // escapes is reported as a failed run rather than ending in std::terminate's abort.
   try {

@@ -11,10 +11,12 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,8 +34,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result trellis(const std::string& arguments) {
-  const std::string command = std::string(TRELLIS_CLI) + " " + arguments + " 2>&1";
+// A shell command's status and output (its stderr too).
+Result shell(const std::string& line) {
+  const std::string command = line + " 2>&1";
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -43,6 +46,8 @@ Result trellis(const std::string& arguments) {
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
 }
+
+Result trellis(const std::string& arguments) { return shell(std::string(TRELLIS_CLI) + " " + arguments); }
 
 TEST(Cli, CheckAcceptsAGoodGraph) {
   const Result r = trellis("check graphs/examples/unicycle_circle.yaml");
@@ -202,6 +207,61 @@ TEST(Cli, ParamsOfABadGraphIsAnInvalidGraph) {
 
 TEST(Cli, UnknownCommandIsAUsageError) { EXPECT_EQ(trellis("fly").status, 1); }
 
+TEST(Cli, UsageErrorsExitWithStatusOne) {
+  EXPECT_EQ(trellis("").status, 1);  // no command
+  const Result unknown = trellis("run graphs/examples/unicycle_circle.yaml --bogus");
+  EXPECT_EQ(unknown.status, 1) << unknown.output;
+  EXPECT_NE(unknown.output.find("--bogus"), std::string::npos) << unknown.output;
+  EXPECT_EQ(trellis("check").status, 1);                          // no graph
+  EXPECT_EQ(trellis("run a.yaml b.yaml").status, 1);              // two graphs
+  EXPECT_EQ(trellis("run graphs/examples/unicycle_circle.yaml --set").status, 1);  // an option without its value
+}
+
+TEST(Cli, VersionIsTheProjects) {
+  const Result r = trellis("--version");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, std::string("trellis ") + TRELLIS_VERSION + "\n");
+}
+
+// Each command's --help lists its own options (and exits 0); the top-level help lists the commands.
+TEST(Cli, EachCommandHasItsOwnHelp) {
+  const std::pair<const char*, std::vector<const char*>> commands[] = {
+      {"run", {"--set", "--params", "--output", "--no-plots", "--log", "--quiet"}},
+      {"check", {"--set", "--log", "--quiet"}},
+      {"deploy", {"--duration", "--rt-priority", "--cpu", "--lock-memory"}},
+      {"sweep", {"--jobs", "--resume", "--shard", "--samples", "--graph", "merge"}},
+      {"launch", {"--output", "--duration"}},
+      {"draw", {"--output"}},
+  };
+  for (const auto& [command, options] : commands) {
+    const Result r = trellis(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command << ": " << r.output;
+    for (const char* option : options) EXPECT_NE(r.output.find(option), std::string::npos) << command << " " << option << ":\n" << r.output;
+  }
+  EXPECT_EQ(trellis("run --help").output.find("--rt-priority"), std::string::npos);  // not deploy's options
+  const Result all = trellis("--help");
+  EXPECT_EQ(all.status, 0);
+  for (const char* command : {"run", "check", "params", "blocks", "draw", "deploy", "launch", "sweep"})
+    EXPECT_NE(all.output.find(command), std::string::npos) << command;
+  EXPECT_NE(all.output.find("exit status: 0 ok, 1 usage, 2 invalid graph"), std::string::npos) << all.output;
+}
+
+// exp2a's tracker gives up the printed Theorem 2 (Table III's k_x): a warning, which --quiet leaves out; errors stay.
+TEST(Cli, QuietLeavesOutWarningsButNotErrors) {
+  const Result loud = trellis("check graphs/exp2a.yaml");
+  ASSERT_EQ(loud.status, 0) << loud.output;
+  ASSERT_NE(loud.output.find("warning:"), std::string::npos) << loud.output;
+  for (const char* command : {"check", "draw"}) {
+    const Result quiet = trellis(std::string(command) + " graphs/exp2a.yaml -q");
+    EXPECT_EQ(quiet.status, 0) << quiet.output;
+    EXPECT_EQ(quiet.output.find("warning:"), std::string::npos) << command << ": " << quiet.output;
+  }
+  EXPECT_EQ(trellis("check graphs/exp2a.yaml --quiet").output, "");
+  const Result bad = trellis("check tests/runtime/bad_graphs/width_mismatch.yaml -q");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("error: width mismatch"), std::string::npos) << bad.output;
+}
+
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream text;
@@ -318,6 +378,63 @@ TEST_P(CliInterrupt, ASignalEndsTheRunCleanly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, CliInterrupt, ::testing::Values(SIGINT, SIGTERM));
+
+// A folder of its own under the system's temporary directory (mkdtemp: other worktrees run these tests too).
+fs::path own_temp_dir() {
+  std::string pattern = (fs::temp_directory_path() / "trellis_cli_XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+// `trellis ARGS` run in `dir`, so that its default folders (out/...) are made there.
+Result trellis_in(const fs::path& dir, const std::string& arguments) {
+  return shell("cd " + dir.string() + " && " + TRELLIS_CLI + " " + arguments);
+}
+
+// Without -o a run writes out/<graph name>; each -p file adds "+<its stem>", so that a run with other parameters
+// keeps the plain run's folder; a variant file is named after itself, not after its base.
+TEST(CliOutputs, DefaultFoldersAreNamedAfterTheGraphAndItsParameterFiles) {
+  const fs::path dir = own_temp_dir();
+  const std::string graph = fs::absolute("graphs/examples/unicycle_circle.yaml").string();
+  std::ofstream(dir / "slow.yaml") << "robot.initial_pose: [0, 0, 0.5]\n";
+  std::ofstream(dir / "my_variant.yaml") << "base: " << graph << "\n";
+  const std::string options = " --no-plots -q --set clock.duration=0.1";
+  ASSERT_EQ(trellis_in(dir, "run " + graph + options).status, 0);
+  const Result with_params = trellis_in(dir, "run " + graph + options + " -p slow.yaml");
+  ASSERT_EQ(with_params.status, 0) << with_params.output;
+  const Result variant = trellis_in(dir, "run my_variant.yaml" + options);
+  ASSERT_EQ(variant.status, 0) << variant.output;
+  EXPECT_TRUE(fs::exists(dir / "out/unicycle_circle/signals.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out/unicycle_circle+slow/signals.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out/my_variant/signals.csv"));
+  EXPECT_NE(read_text(dir / "out/my_variant/metrics.json").find("\"graph\": \"my_variant\""), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// --log adds signals to the log, by name or pattern; a pattern that matches nothing is an invalid graph.
+TEST(CliOutputs, LogSelectorsFromTheCommandLine) {
+  const fs::path dir = own_temp_dir();
+  const Result r = trellis("run graphs/examples/unicycle_circle.yaml --no-plots -q --set clock.duration=0.1 "
+                           "--log 'robot.*' --log all -o " + (dir / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const trellis::SignalTable log = trellis::read_signal_csv((dir / "run/signals.csv").string());
+  EXPECT_GE(log.column("robot.pose[2]"), 0);
+  const Result none = trellis("check graphs/examples/unicycle_circle.yaml --log 'nobody.*'");
+  EXPECT_EQ(none.status, 2) << none.output;
+  EXPECT_NE(none.output.find("--log nobody.*: error: log pattern 'nobody.*' matches no output"), std::string::npos)
+      << none.output;
+  fs::remove_all(dir);
+}
+
+// What `trellis draw` writes is a picture for Graphviz: `dot -Tsvg` (when installed, as scripts/setup-deps.sh does)
+// renders it, with the block's name, type and rate as three lines of its label.
+TEST(Cli, DrawIsRenderedByGraphviz) {
+  if (std::system("command -v dot >/dev/null 2>&1") != 0) GTEST_SKIP() << "Graphviz's dot is not installed";
+  const Result r = shell(std::string(TRELLIS_CLI) + " draw graphs/examples/unicycle_circle.yaml | dot -Tsvg");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* line : {">robot</text>", ">plant.unicycle</text>", ">continuous</text>"})
+    EXPECT_NE(r.output.find(line), std::string::npos) << line << " in\n" << r.output;
+}
 
 // Deployment options out of their range, or not numbers, are refused before anything starts.
 TEST(CliOptions, DeployRejectsValuesOutOfRange) {
