@@ -67,18 +67,13 @@ struct ResolvedSignal {
   int begin = 0;            // the first selected element, counted in the port
   int width = 0;
   SignalLayout layout;      // of the selected elements
-  // The port as the reference named it: "controller.u" for a subsystem's export, else block.port; and the
-  // first selected element counted in that port (an export of a slice counts from the slice's start).
-  std::string named_port;
-  int named_begin = 0;
 
-  // The log column of the i-th selected element, "controller.u[named_begin + i]": the port the user asked for,
-  // not the block inside the subsystem that computes it (docs/yaml-reference.md, "Logging").
-  std::string column(int i) const { return named_port + "[" + std::to_string(named_begin + i) + "]"; }
+  // The log column of the i-th selected element, "block.port[begin + i]".
+  std::string column(int i) const { return block + "." + port + "[" + std::to_string(begin + i) + "]"; }
 };
 
 struct LoggedColumn {
-  std::string name;  // "block.port[i]", or "instance.port[i]" for a subsystem's export
+  std::string name;  // "block.port[i]"
   int offset = 0;    // into signals
 };
 

@@ -499,20 +499,8 @@ void Compiler::outputs_used_by_log_and_metrics() {
     }
   };
   for (const PortRef& r : spec_.logged) log(r);
-  // A pattern adds the elements not logged yet: what an entry logged under an export's name ("controller.u")
-  // is not logged again under the inner block's ("controller/blend.u").
-  std::set<int> offsets;
-  for (const LoggedColumn& c : g_->log_columns) offsets.insert(c.offset);
-  auto log_new = [&](const PortRef& ref) {
-    const ResolvedSignal r = g_->resolve_signal(ref);  // an output that exists: resolve cannot fail
-    for (int i = 0; i < r.width; ++i) {
-      if (!offsets.insert(r.offset + i).second) continue;
-      logged.insert(r.column(i));
-      g_->log_columns.push_back({r.column(i), r.offset + i});
-    }
-  };
   for (const LogPattern& p : spec_.log_patterns) {
-    if (!log_pattern(p, log_new)) {
+    if (!log_pattern(p, log)) {
       sink_.error(p.loc, "log pattern '" + excerpt(p.pattern) + "' matches no output of any block (patterns are "
                          "globs over 'block.port', or over block names: 'robot.*', 'controller/*', all)");
     }
@@ -582,11 +570,9 @@ int CompiledGraph::find_block(const std::string& n) const {
 
 ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
   PortRef ref = given;
-  int export_begin = 0;  // where the exported port starts in the block's output
   if (const auto alias = spec.output_aliases.find(given.block + "." + given.port); alias != spec.output_aliases.end()) {
     ref = alias->second;  // a subsystem's exported output: compose the slices, carry the names
     ref.loc = given.loc;
-    if (alias->second.sliced) export_begin = alias->second.begin;
     if (alias->second.named() && (given.sliced || given.named())) {
       throw GraphError(given.loc, "'" + given.str() + "' selects within '" + alias->second.str() +
                                       "', an exported selection by name; export the whole port to select within it");
@@ -622,8 +608,7 @@ ResolvedSignal CompiledGraph::resolve_signal(const PortRef& given) const {
   const auto sel = select_in(cb.out_layout[o], cb.out_width[o], ref.sliced ? ref.begin : 0, ref.sliced ? ref.end : -1,
                              ref.record, ref.field, why);
   if (!sel) throw GraphError(ref.loc, (ref.named() ? "'" : "element selection '") + ref.str() + "' " + why);
-  return {cb.name,       ref.port,     cb.out_offset[o] + sel->begin, sel->begin, sel->end - sel->begin,
-          sel->layout,   given.block + "." + given.port, sel->begin - export_begin};
+  return {cb.name, ref.port, cb.out_offset[o] + sel->begin, sel->begin, sel->end - sel->begin, sel->layout};
 }
 
 std::pair<int, int> CompiledGraph::resolve_output(const PortRef& ref) const {

@@ -36,9 +36,9 @@ TEST(Subsystems, AreFlattenedWithPrefixedNamesAndInstanceParameters) {
   EXPECT_DOUBLE_EQ(signal(*g, "first/twice.y", 1), 4.0);
   EXPECT_DOUBLE_EQ(signal(*g, "second/twice.y", 0), 6.0);
   EXPECT_DOUBLE_EQ(signal(*g, "second/twice.y", 1), 12.0);
-  // Exported outputs are logged under the names the log gives them (docs/yaml-reference.md, "Logging").
+  // Exported outputs are logged under the internal names.
   ASSERT_EQ(g->log_columns.size(), 4u);
-  EXPECT_EQ(g->log_columns[0].name, "second.y[0]");  // the export the log names, not the block behind it
+  EXPECT_EQ(g->log_columns[0].name, "second/twice.y[0]");
 }
 
 TEST(Overrides, SetAndParameterFilesApplyInOrder) {
@@ -161,7 +161,7 @@ TEST(BaseGraphs, AVariantRemovesReplacesAndAddsBlocks) {
   EXPECT_DOUBLE_EQ(g->signals[g->resolve_output(*parse_port_ref("halve.y", {}, why)).first + 1], 20.0);
   std::vector<std::string> columns;
   for (const auto& c : g->log_columns) columns.push_back(c.name);
-  EXPECT_EQ(columns, (std::vector<std::string>{"first.y[0]", "first.y[1]", "halve.y[0]", "halve.y[1]"}));
+  EXPECT_EQ(columns, (std::vector<std::string>{"first/twice.y[0]", "first/twice.y[1]", "halve.y[0]", "halve.y[1]"}));
 }
 
 TEST(BaseGraphs, AVariantRedefinesMetricsAndPlotsOfTheSameName) {

@@ -23,17 +23,17 @@ std::vector<std::string> columns_of(const std::string& log, const std::vector<st
   return names;
 }
 
-// The base logs its subsystems' exports, under the names it gave them (second.y, first.y); a pattern adds the
-// elements not logged yet, so the blocks behind those exports are not logged twice.
+// The base logs its subsystems' exports (second.y, first.y: the columns of the blocks behind them); a pattern
+// adds what is not logged yet, each element once.
 TEST(LogSelection, AllLogsEveryOutputOfEveryBlock) {
-  const std::vector<std::string> every = {"second.y[0]", "second.y[1]", "first.y[0]", "first.y[1]", "c.y[0]", "c.y[1]"};
+  const std::vector<std::string> every = {"second/twice.y[0]", "second/twice.y[1]", "first/twice.y[0]",
+                                          "first/twice.y[1]",  "c.y[0]",            "c.y[1]"};
   EXPECT_EQ(columns_of("all"), every);
   EXPECT_EQ(columns_of("{signals: all}"), every);
   EXPECT_EQ(columns_of("['*']"), every);
   EXPECT_EQ(columns_of("[c.*]"), every);
   const auto firsts = columns_of("[]", {"first/*"});  // matches first/twice.y, which first.y logged already
-  EXPECT_EQ(std::count(firsts.begin(), firsts.end(), "first.y[0]"), 1);
-  EXPECT_EQ(std::count(firsts.begin(), firsts.end(), "first/twice.y[0]"), 0);
+  EXPECT_EQ(std::count(firsts.begin(), firsts.end(), "first/twice.y[0]"), 1);
 }
 
 // Without a log of its own: the command line's selectors, a port by name and a pattern over ports.
