@@ -139,7 +139,8 @@ void Loader::splice(const YAML::Node& n, const std::string& file) {
 // parse_plots).
 void Loader::remove_output(const YAML::Node& n, const std::string& file) {
   if (n.size() != 1) {
-    sink_.error(loc_of(n, file), "a 'remove' entry names one block, {plot: FILE}, {metric: NAME} or {wire: \"a.y -> b.u\"}");
+    sink_.error(loc_of(n, file),
+                "a 'remove' entry names one block, {plot: FILE} or {metric: NAME}, or one wire {wire: \"a.y -> b.u\"}");
     return;
   }
   check_keys(n, file, {"plot", "metric", "wire"}, "a 'remove' entry");

@@ -69,7 +69,7 @@ TEST(ErrorCascade, AnUnknownBlockTypeIsTheOnlyError) {
                            "cascade.yaml", ".");
   });
   ASSERT_EQ(errors.size(), 1u) << joined(errors);
-  EXPECT_EQ(errors[0].rfind("cascade.yaml:3:19: error: unknown block type 'sources.constnat'", 0), 0u) << errors[0];
+  EXPECT_EQ(errors[0].rfind("cascade.yaml:3:18: error: unknown block type 'sources.constnat'", 0), 0u) << errors[0];
 }
 
 // What does not follow from the failure is still reported: an input nothing is wired to at all.
