@@ -75,9 +75,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"layout_mismatch.yaml", "9:5",
                  "layout mismatch: 'robot.pose' carries {x, y, psi} but input 'cbf.obstacles' of safety.cbf expects "
                  "records {x, y, vx, vy, r_safe}"},
-        BadGraph{"metric_window_after_run.yaml", "6:48",
+        BadGraph{"metric_window_after_run.yaml", "6:50",
                  "metric 'settled': its window starts at from = 12 s, after the run ends (clock.duration = 10 s)"},
-        BadGraph{"metric_window_before_run.yaml", "6:57",
+        BadGraph{"metric_window_before_run.yaml", "6:59",
                  "metric 'early': its window ends at until = -1 s, before the run starts at 0 s"},
         BadGraph{"unknown_record.yaml", "11:54",
                  "'obstacles.obstacles[moving1].y' has no record 'moving1'; its records: static0, moving0"},

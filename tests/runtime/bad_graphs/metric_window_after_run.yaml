@@ -3,4 +3,4 @@ clock: {base_period: 0.1, duration: 10}
 blocks:
   c: {type: sources.constant, params: {value: [1]}}
 metrics:
-  settled: {signal: c.y[0], reduce: max, from: 12}
+  settled: {signal: "c.y[0]", reduce: max, from: 12}

@@ -3,4 +3,4 @@ clock: {base_period: 0.1, duration: 10}
 blocks:
   c: {type: sources.constant, params: {value: [1]}}
 metrics:
-  early: {signal: c.y[0], reduce: max, from: -5, until: -1}
+  early: {signal: "c.y[0]", reduce: max, from: -5, until: -1}
