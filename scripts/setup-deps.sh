@@ -14,6 +14,8 @@ packages=(
   coinor-libipopt-dev                  # reference solver for the NMPC tests
   libcairo2-dev fonts-dejavu-core      # plots (PNG, SVG, PDF) with DejaVu Sans
   libopenmpi-dev openmpi-bin           # trellis sweep across an MPI job (optional for the build; tested)
+  libcli11-dev                         # the trellis command line's parser (header-only)
+  graphviz                             # dot: renders `trellis draw` diagrams (and checks them in a test)
 )
 
 missing=()

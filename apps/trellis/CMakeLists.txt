@@ -13,8 +13,12 @@ else()
   message(STATUS "trellis sweep: MPI not found; campaigns split across machines with --shard and sweep merge")
 endif()
 
+# The command line is parsed with CLI11 (header-only, Debian libcli11-dev); `trellis --version` prints the project's.
+find_package(CLI11 CONFIG REQUIRED)
 add_executable(trellis main.cpp commands.cpp params_command.cpp plots.cpp launch.cpp sweep_command.cpp)
-target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings)
+target_link_libraries(trellis PRIVATE trellis_sweep trellis_runtime trellis_blocks trellis_plot trellis_warnings
+                      CLI11::CLI11)
+target_compile_definitions(trellis PRIVATE TRELLIS_VERSION="${PROJECT_VERSION}")
 # Plugins (runtime/plugin_loader.h) link against the runtime inside the program: it exports its symbols
 # (-rdynamic) and holds the whole runtime, parameter and law libraries, not only the parts the built-in blocks
 # use, so that a plugin finds every function their headers declare.
