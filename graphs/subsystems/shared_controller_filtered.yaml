@@ -6,7 +6,10 @@
 #
 # The filter's tree rows are given by the including graph (the scene's rows, the robot's map):
 #   params: {filter: {tree_rows: [[0, 1.35, 25, 1.35], ...]}}
-# Its limits default to the Husky A200's (1 m/s, 2 rad/s, 3 m/s^2, 6 rad/s^2); it inherits the controller's rate.
+# Its limits default to the Husky A200's (1 m/s, 2 rad/s, 3 m/s^2, 6 rad/s^2). It runs at the base's period
+# (filter_sample_time, 0.1 s: plant.base_limiter's 10 Hz, the Husky's), in phase with the base, so that each
+# filtered command is the one the base holds for the period its constraints were built for (docs/safety.md,
+# "The base's hold").
 #
 # Rate: discrete at 100 Hz, the parameter `sample_time` of the three input samplers (tracker/pose_in, obstacles_in,
 # stick_in); every other block inherits it (docs/paper.md, "Blocks").
@@ -29,6 +32,11 @@ params:                        # set by the including graph: params: {c: 0.7}, o
     unit: s
     kind: sample_time
     doc: "the controller rate: the three input samplers (tracker/pose_in, obstacles_in, stick_in), F_c = 100 Hz"
+  filter_sample_time:
+    default: 0.1
+    unit: s
+    kind: sample_time
+    doc: "the safety filter's period: the base's update period (plant.base_limiter, 10 Hz), whose hold its constraints cover"
   c:
     default: 0.8
     unit: ""
@@ -57,6 +65,7 @@ blocks:
     params: {k_s: 50.0, k_jx: $k_jx, k_jpsi: $k_jpsi, human_command: stick_velocity}
   filter:                      # after the blend: the command closest to blend.u that the barriers admit
     type: safety.filter
+    sample_time: $filter_sample_time
 wires:
   - tracker.pose_sampled -> cbf.pose
   - tracker.u_lambda -> cbf.u_c, automatic.u1
@@ -68,6 +77,7 @@ wires:
   - blend.u -> filter.u_d
   - tracker.pose_sampled -> filter.pose
   - obstacles_in.y -> filter.obstacles
+  - tracker.pose_d[0:2] -> filter.goal  # the slide's side: towards the reference position
 inputs:
   pose: tracker.pose
   obstacles: obstacles_in.u
@@ -79,6 +89,7 @@ outputs:
   filter_backup: filter.backup # 1 while the filter's backup acts
   filter_slack: filter.slack
   filter_min_barrier: filter.min_barrier
+  filter_liveness: filter.liveness  # 1 while sliding along a barrier, 2 while backing away from one
   mapped: map.mapped           # force-feedback target [u_m, r_m] the stick follows
   u_a: automatic.y             # Eq. (33)
   u_lambda: tracker.u_lambda   # Eq. (18)

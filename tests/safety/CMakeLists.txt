@@ -2,7 +2,7 @@
 # differences and one-tick simulations, its QP against a brute-force grid, the guarantee in closed loop on seeded
 # random scenes; the safety.filter block and the graphs that use it; the benchmark. Label "safety" (`ctest -L safety`).
 trellis_test(safety_filter_tests
-  SOURCES filter_barriers_test.cpp filter_qp_test.cpp filter_closed_loop_test.cpp
+  SOURCES filter_barriers_test.cpp filter_qp_test.cpp filter_closed_loop_test.cpp filter_liveness_test.cpp
   LIBS trellis_laws
   LABELS safety)
 

@@ -71,11 +71,10 @@ TEST(FilterBarriers, RateIsTheFiniteDifferenceAlongTheUnicycle) {
 }
 
 // The derivation's claim, exactly: after one tick of the ideal unicycle under w' (held), with M the braking
-// margin, H' - (1 - gamma T) H >= a . w' - bound. A tick of 0.05 s (five times the controller's) makes the
-// second-order terms delta and E matter.
-TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMargin) {
-  Rng rng(15);
-  const double T = 0.05;
+// margin, H' - (1 - gamma T) H >= room(w') (the constraint's left side less its bound). Ticks of 0.05 s and of the
+// Husky base's 0.1 s hold (the period the campaigns' filter runs at) make the second-order terms matter.
+void expect_one_tick_bound(double T, unsigned seed, double tightest_below) {
+  Rng rng(seed);
   int checked = 0;
   double tightest = 1.0;
   for (int n = 0; n < 20000; ++n) {
@@ -86,18 +85,56 @@ TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMargin) {
     const VelocityCommand w0{rng.uniform(-1, 1), rng.uniform(-2, 2)};
     const BoxQp box = reachable_box({}, w0, kParams, T);
     const VelocityCommand w1{rng.uniform(box.u_lo, box.u_hi), rng.uniform(box.r_lo, box.r_hi)};
-    const HalfPlane h = barrier_constraint(b, w0, kParams, T);
+    const BarrierConstraint h = barrier_constraint(b, w0, kParams, T);
     const double H0 = b.h - braking_margin(w0, b.lever, kParams);
     const Barrier after = c.at(testing::unicycle_arc(p, w1, T), T);
     if (!(after.h > 0.0)) continue;  // the barrier's formulas hold where the distance is positive
     const double H1 = after.h - braking_margin(w1, b.lever, kParams);
-    const double promised = h.a_u * w1.u + h.a_r * w1.r - h.bound;
-    ASSERT_GE(H1 - (1 - kParams.gamma * T) * H0, promised - 1e-12) << c.name << " case " << n;
+    const double promised = h.room(w1);
+    ASSERT_GE(H1 - (1 - kParams.gamma * T) * H0, promised - 1e-12) << c.name << " case " << n << " T " << T;
     tightest = std::min(tightest, H1 - (1 - kParams.gamma * T) * H0 - promised);
     ++checked;
   }
   EXPECT_GT(checked, 10000);
-  EXPECT_LT(tightest, 5e-3);  // the bound is nearly attained (delta is 6.5e-3 here): a much larger margin would show
+  EXPECT_LT(tightest, tightest_below);  // the bound is nearly attained: a much larger slack would show
+}
+
+TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMargin) { expect_one_tick_bound(0.05, 15, 5e-3); }
+
+TEST(FilterBarriers, OneTickConstraintBoundsTheSimulatedMarginOverTheBasesHold) {
+  expect_one_tick_bound(0.1, 18, 2e-2);
+}
+
+// The constraint is the intersection of its four half-planes, and the hold's second-order slack vanishes at the
+// previous command: a robot at rest (undisturbed) may stay at rest whenever every static margin H >= 0, so the
+// static problem is never infeasible there (the worst case of the old constant slack, E = 0.036 m per 0.1 s tick
+// for a row, which made every command inadmissible within 0.18 m of a row at rest).
+TEST(FilterBarriers, TheConstraintIsItsFourHalfPlanesAndRestIsAlwaysAdmissible) {
+  Rng rng(19);
+  const double T = 0.1;
+  int at_rest = 0;
+  for (int n = 0; n < 6000; ++n) {
+    const Case c = random_case(rng, n % 3);
+    const Pose2 p{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-M_PI, M_PI)};
+    Barrier b = c.at(p, 0.0);
+    if (!(b.h > 0.0)) continue;
+    const bool rest = n % 2 == 0;
+    const VelocityCommand w0 = rest ? VelocityCommand{} : VelocityCommand{rng.uniform(-1, 1), rng.uniform(-2, 2)};
+    const BarrierConstraint k = barrier_constraint(b, w0, kParams, T);
+    const BoxQp box = reachable_box({}, w0, kParams, T);
+    for (int m = 0; m < 20; ++m) {
+      const VelocityCommand w{rng.uniform(box.u_lo, box.u_hi), rng.uniform(box.r_lo, box.r_hi)};
+      bool all = true;
+      for (const HalfPlane& h : k.half_planes()) all = all && h.a_u * w.u + h.a_r * w.r >= h.bound;
+      ASSERT_EQ(all, k.room(w) >= 0.0) << c.name << " case " << n;
+    }
+    if (rest && n % 3 != 0) {  // rows: static; obstacles of random_case may move
+      ASSERT_GE(k.room(w0), -1e-15) << c.name << " case " << n;
+      ASSERT_NEAR(k.room(w0), kParams.gamma * T * b.h, 1e-12) << c.name << " case " << n;
+      ++at_rest;
+    }
+  }
+  EXPECT_GT(at_rest, 1000);
 }
 
 // The same with a bounded velocity disturbance on the plant (x' = (u + d_u) cos psi, psi' = r + d_r), d constant
@@ -118,11 +155,11 @@ TEST(FilterBarriers, OneTickConstraintHoldsUnderABoundedDisturbance) {
     const BoxQp box = reachable_box({}, w0, p, T);
     const VelocityCommand w1{rng.uniform(box.u_lo, box.u_hi), rng.uniform(box.r_lo, box.r_hi)};
     const VelocityCommand moved{w1.u + rng.uniform(-0.22, 0.22), w1.r + rng.uniform(-0.22, 0.22)};
-    const HalfPlane h = barrier_constraint(b, w0, p, T);
+    const BarrierConstraint h = barrier_constraint(b, w0, p, T);
     const Barrier after = c.at(testing::unicycle_arc(pose, moved, T), T);
     if (!(after.h > 0.0)) continue;
     const double H0 = b.h - braking_margin(w0, b.lever, p), H1 = after.h - braking_margin(w1, b.lever, p);
-    ASSERT_GE(H1 - (1 - p.gamma * T) * H0, h.a_u * w1.u + h.a_r * w1.r - h.bound - 1e-12) << c.name << " case " << n;
+    ASSERT_GE(H1 - (1 - p.gamma * T) * H0, h.room(w1) - 1e-12) << c.name << " case " << n;
     ++checked;
   }
   EXPECT_GT(checked, 10000);

@@ -49,10 +49,12 @@ TEST(FilterBlock, PassesTheLawsCommandThroughAndCarriesItsPreviousCommand) {
   laws::Pose2 pose{1, 0, 0.1};
   laws::VelocityCommand previous;
   b.set_input("obstacles", obstacles);
+  b.set_input("goal", {25.0, 0.0});  // the point the slide heads for
+  const laws::FilterGoal goal{25.0, 0.0, true};
   int active_ticks = 0;
   for (int k = 0; k < 600; ++k) {  // 6 s: the robot reaches both obstacles
     const laws::VelocityCommand desired{1.0, 0.3 * std::sin(0.05 * k)};
-    const laws::FilterOutput law = laws::safety_filter(pose, desired, previous, set, rows, {}, 0.01);
+    const laws::FilterOutput law = laws::safety_filter(pose, desired, previous, set, rows, {}, 0.01, goal);
     b.set_input("pose", {pose.x, pose.y, pose.psi});
     b.set_input("u_d", {desired.u, desired.r});
     b.step(0.01 * k, k);

@@ -17,7 +17,8 @@ namespace {
 
 using testing::Rng;
 
-constexpr double kPeriod = 0.01;  // the controller's 100 Hz
+constexpr double kPeriod = 0.01;      // the controller's 100 Hz
+constexpr double kBasePeriod = 0.1;   // the Husky base's 10 Hz hold, the period the graphs' filter runs at
 
 enum class Operator { straight, at_obstacle, at_row, random };
 
@@ -45,7 +46,7 @@ Obstacle at_time(const Obstacle& o, double t) {
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 // The operator's command: full speed, steering (2 rad/s per rad of heading error, saturated) toward its goal.
-VelocityCommand operator_command(Operator op, const Scene& s, const Pose2& p, double t, Rng& rng,
+VelocityCommand operator_command(Operator op, const Scene& s, const Pose2& p, double t, double period, Rng& rng,
                                  VelocityCommand& held) {
   const auto toward = [&](double heading) {
     return VelocityCommand{1.0, std::clamp(4.0 * wrap(heading - p.psi), -2.0, 2.0)};
@@ -73,30 +74,30 @@ VelocityCommand operator_command(Operator op, const Scene& s, const Pose2& p, do
       return toward(heading);
     }
     case Operator::random:
-      if (rng.uniform(0, 1) < kPeriod / 1.5) held = {rng.uniform(-1, 1), rng.uniform(-2, 2)};
+      if (rng.uniform(0, 1) < period / 1.5) held = {rng.uniform(-1, 1), rng.uniform(-2, 2)};
       return held;
   }
   return {};
 }
 
-Outcome run(const Scene& s, Operator op, unsigned seed, double duration) {
+Outcome run(const Scene& s, Operator op, unsigned seed, double duration, double period = kPeriod) {
   const FilterParams p;
   Rng rng(seed);
   Outcome out;
   Pose2 pose = s.start;
   VelocityCommand previous, held{1.0, 0.0};
   ObstacleSet set;
-  const int ticks = static_cast<int>(std::lround(duration / kPeriod));
+  const int ticks = static_cast<int>(std::lround(duration / period));
   for (int k = 0; k < ticks; ++k) {
-    const double t = k * kPeriod;
+    const double t = k * period;
     set.count = 0;
     for (const Obstacle& o : s.obstacles) set.push(at_time(o, t));
-    const VelocityCommand desired = operator_command(op, s, pose, t, rng, held);
-    const FilterOutput f = safety_filter(pose, desired, previous, set, s.rows, p, kPeriod);
+    const VelocityCommand desired = operator_command(op, s, pose, t, period, rng, held);
+    const FilterOutput f = safety_filter(pose, desired, previous, set, s.rows, p, period);
     out.backups += f.backup ? 1 : 0;
-    const VelocityCommand executed = testing::limited(f.command, previous, p, kPeriod);
+    const VelocityCommand executed = testing::limited(f.command, previous, p, period);
     for (int sub = 1; sub <= 5; ++sub) {
-      const double dt = kPeriod * sub / 5.0;
+      const double dt = period * sub / 5.0;
       const Pose2 q = testing::unicycle_arc(pose, executed, dt);
       for (const Obstacle& o0 : s.obstacles) {
         const Obstacle o = at_time(o0, t + dt);
@@ -104,8 +105,8 @@ Outcome run(const Scene& s, Operator op, unsigned seed, double duration) {
       }
       for (const RowSegment& r : s.rows) out.overlaps += testing::footprint_overlaps(q, p.length, p.width, r) ? 1 : 0;
     }
-    out.travelled += std::abs(executed.u) * kPeriod;
-    pose = testing::unicycle_arc(pose, executed, kPeriod);
+    out.travelled += std::abs(executed.u) * period;
+    pose = testing::unicycle_arc(pose, executed, period);
     previous = executed;
   }
   out.last = previous;
@@ -160,14 +161,14 @@ void expect_safe(const Outcome& o, const char* family, int n, Operator op) {
   EXPECT_EQ(o.overlaps, 0) << family << " scene " << n << ", operator " << static_cast<int>(op);
 }
 
-TEST(FilterClosedLoop, OrchardScenesNeverEnterASafeCircleOrTouchARow) {
-  Rng rng(2026);
+void expect_orchard_scenes_safe(double period, unsigned seed) {
+  Rng rng(seed);
   int backups = 0;
   double travelled = 0.0;
   for (int n = 0; n < 40; ++n) {
     const Scene s = orchard(rng);
     for (const Operator op : {Operator::straight, Operator::at_obstacle, Operator::at_row, Operator::random}) {
-      const Outcome o = run(s, op, 100 + n, 20.0);
+      const Outcome o = run(s, op, 100 + n, 20.0, period);
       expect_safe(o, "orchard", n, op);
       backups += o.backups;
       travelled += o.travelled;
@@ -175,7 +176,14 @@ TEST(FilterClosedLoop, OrchardScenesNeverEnterASafeCircleOrTouchARow) {
   }
   // The robot does move: the filter is not safe by standing still.
   EXPECT_GT(travelled / 160, 3.0);
-  RecordProperty("backup_ticks", backups);
+  ::testing::Test::RecordProperty("backup_ticks", backups);
+}
+
+TEST(FilterClosedLoop, OrchardScenesNeverEnterASafeCircleOrTouchARow) { expect_orchard_scenes_safe(kPeriod, 2026); }
+
+// The same with the filter at the base's period, each command held 0.1 s (the graphs' configuration).
+TEST(FilterClosedLoop, OrchardScenesAtTheBasesPeriodNeverEnterASafeCircleOrTouchARow) {
+  expect_orchard_scenes_safe(kBasePeriod, 2028);
 }
 
 TEST(FilterClosedLoop, OpenFieldScenesWithMovingObstaclesNeverEnterASafeCircle) {
@@ -188,14 +196,16 @@ TEST(FilterClosedLoop, OpenFieldScenesWithMovingObstaclesNeverEnterASafeCircle) 
   }
 }
 
-// An aisle closed by a cone whose safe circle spans it: the robot, commanded at full speed into it, ends
-// stopped in front of it and safe.
+// An aisle closed by a cone whose safe circle spans it: the robot, commanded at full speed into it, slides
+// along the circle and the row until no way past is left, and ends stopped in front of it and safe (at the
+// base's period, the graphs' configuration: at 100 Hz one period's rate step from rest, 0.03 m/s, is below the
+// least motion that counts as a way past, docs/safety.md "Liveness").
 TEST(FilterClosedLoop, WithNoPassageTheRobotEndsStoppedAndSafe) {
   Scene s;
   s.rows = {{0, 1.35, 25, 1.35}, {0, -1.35, 25, -1.35}};
   s.obstacles = {{10, 0, 0, 0, 0.9}};
   s.start = {2, 0, 0};
-  const Outcome o = run(s, Operator::straight, 1, 30.0);
+  const Outcome o = run(s, Operator::straight, 1, 30.0, kBasePeriod);
   expect_safe(o, "closed aisle", 0, Operator::straight);
   EXPECT_NEAR(o.last.u, 0.0, 1e-9);
   EXPECT_NEAR(o.last.r, 0.0, 1e-9);

@@ -5,18 +5,22 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "blocks/controller/safety/cbf.h"
 #include "blocks/controller/safety/filter_barriers.h"
+#include "blocks/controller/safety/filter_liveness.h"
 #include "blocks/controller/safety/filter_qp.h"
 
 namespace trellis::laws {
 
 inline constexpr std::size_t kMaxRows = 32;
-// One half-plane per obstacle, six per row (four footprint corners against the segment, its two ends against
-// the footprint: the distance of two convex polygons is attained at a vertex of one of them).
-inline constexpr std::size_t kMaxFilterConstraints = kMaxObstacles + 6 * kMaxRows;
+// One barrier per obstacle, six per row (four footprint corners against the segment, its two ends against the
+// footprint: the distance of two convex polygons is attained at a vertex of one of them), four half-planes per
+// barrier (BarrierConstraint::half_planes); those met on the whole reachable box are left out.
+inline constexpr std::size_t kMaxFilterBarriers = kMaxObstacles + 6 * kMaxRows;
+inline constexpr std::size_t kMaxFilterConstraints = 4 * kMaxFilterBarriers;
 
 struct FilterOutput {
   VelocityCommand command;     // the filtered command
@@ -25,6 +29,7 @@ struct FilterOutput {
   double slack = 0.0;          // on backup, how far the half-planes were relaxed (scaled rows; +inf when the
                                // robot brakes); else 0
   double min_barrier = kInf;   // min over the barriers of H = h - M(w_prev) [m]; >= 0 is the invariant
+  int liveness = 0;            // 0: the nominal's projection; 1: the slide's (Eq. S2); 2: the escape's (Eq. S3)
 };
 
 // The half-planes of one tick: the static obstacles' and the rows' first, the moving obstacles' from
@@ -33,6 +38,13 @@ struct FilterConstraints {
   HalfPlaneSet<kMaxFilterConstraints> planes;
   std::size_t moving_from = 0;
   double min_barrier = kInf;  // min over the barriers of H = h - M(w_prev) [m]
+  // For the liveness step: each half-plane's barrier, and each barrier's margin H and world normal.
+  std::array<std::uint16_t, kMaxFilterConstraints> owner{};
+  struct Kept {
+    double H = kInf, nx = 0.0, ny = 0.0, ox = 0.0, oy = 0.0;
+  };
+  std::array<Kept, kMaxFilterBarriers> barriers{};
+  std::size_t barrier_count = 0;
 };
 
 // The command the actuators can reach in one period from `previous` (rate limits) within the magnitude limits:
@@ -56,10 +68,14 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
 //      sigma, 40 steps: a bounded number of solves);
 //   2. otherwise, with a disturbance bound given (disturbance_u or _r > 0), which braking cannot hold, the same
 //      with every half-plane relaxed; without one, the brake.
+// Liveness (docs/safety.md, "Liveness"): when the solution's surge speed falls below slide_fraction of the
+// reachable nominal one, the problem is solved again with the slide's target along the binding barrier (the tight
+// one with the least margin) towards `goal` (slide_target); if that leaves the robot stopped, with the escape's
+// (escape_target). The constraints are the same in every solve: the guarantee does not depend on the target.
 // `previous` is the command of the last period (the filter's own output), `period` the control period T > 0.
 // At most kMaxRows rows are used.
 FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, const VelocityCommand& previous,
                            const ObstacleSet& obstacles, std::span<const RowSegment> rows, const FilterParams& p,
-                           double period);
+                           double period, const FilterGoal& goal = {});
 
 }  // namespace trellis::laws

@@ -31,6 +31,12 @@ const ParamTable<FilterParams>& FilterParams::param_table() {
                  "bound of an additive surge-speed disturbance on the plant (world.disturbance: sqrt(surge_share C_d))"),
       real_field(&FilterParams::disturbance_r, "disturbance_r", "rad/s", Interval::at_least(0),
                  "bound of an additive yaw-rate disturbance on the plant (sqrt((1 - surge_share) C_d))"),
+      real_field(&FilterParams::slide_fraction, "slide_fraction", "", Interval::closed(0, 1),
+                 "slide along the binding barrier towards the goal when the filtered surge speed falls below this "
+                 "share of the nominal one (0: never; docs/safety.md, Liveness)"),
+      real_field(&FilterParams::escape_speed, "escape_speed", "m/s", Interval::at_least(0),
+                 "speed at which the look-ahead point backs away from the binding barrier when the slide leaves "
+                 "the robot stopped (0: never)"),
   };
   return table;
 }
@@ -62,6 +68,8 @@ Barrier obstacle_barrier(const Pose2& pose, const Obstacle& o, double lookahead,
     b.a = nx * ce + ny * se;
     b.b = lookahead * (-nx * se + ny * ce);
     b.c = -(nx * o.vx + ny * o.vy);
+    b.nx = nx;
+    b.ny = ny;
   }
   return b;
 }
@@ -82,6 +90,8 @@ Barrier corner_barrier(const Pose2& pose, double sx, double sy, const RowSegment
     const double nx = dx / d, ny = dy / d;
     b.a = nx * ce + ny * se;
     b.b = nx * (-oy) + ny * ox;  // n . J R s, J (x, y) = (-y, x)
+    b.nx = nx;
+    b.ny = ny;
   }
   return b;
 }
@@ -102,6 +112,8 @@ Barrier endpoint_barrier(const Pose2& pose, double ex, double ey, double length,
     const double nx = gx / d, ny = gy / d;
     b.a = -nx;
     b.b = nx * qy - ny * qx;
+    b.nx = -(ce * nx - se * ny);  // the footprint moves away from the end point along -R g
+    b.ny = -(se * nx + ce * ny);
   }
   return b;
 }
@@ -116,31 +128,51 @@ double braking_margin(const VelocityCommand& w, double lever, const FilterParams
   return w.u * w.u / (2.0 * p.max_du) + lever * w.r * w.r / (2.0 * p.max_dr);
 }
 
-HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period) {
+std::array<HalfPlane, 4> BarrierConstraint::half_planes() const {
+  std::array<HalfPlane, 4> out;
+  std::size_t k = 0;
+  for (const double su : {1.0, -1.0})
+    for (const double sr : {1.0, -1.0})
+      out[k++] = {linear.a_u - su * slope_u, linear.a_r - sr * slope_r,
+                  linear.bound - su * slope_u * origin.u - sr * slope_r * origin.r};
+  return out;
+}
+
+BarrierConstraint barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p,
+                                     double period) {
   const double T = period;
   // The plant's speeds over the tick: the next command lies in the reachable box (|u'| <= min(max_u, |u0| +
   // max_du T), likewise r'), plus the disturbance. While a point moves at most (u_top + r_top lever) T in one
-  // tick, the second-order bounds below use the bend lever at the tick's start grown by that motion.
+  // tick, the second-order bound uses the bend lever at the tick's start grown by that motion.
   // (a previous command beyond the limit is brought back by at most one step: |u'| >= |u0| - max_du T).
   const double u_top = std::max(std::min(p.max_u, std::abs(w.u) + p.max_du * T), std::abs(w.u) - p.max_du * T) +
                        p.disturbance_u;
   const double r_top = std::max(std::min(p.max_r, std::abs(w.r) + p.max_dr * T), std::abs(w.r) - p.max_dr * T) +
                        p.disturbance_r;
   const double bend = b.bend + (u_top + r_top * b.lever) * T;
-  const double delta = (u_top * r_top + bend * r_top * r_top) * T * T / 2.0;
+  // delta <= K (|r'| + D_r) T^2 / 2: |p''| <= |u| |r| + bend r^2 <= (u_top + bend r_top) |r| at the plant's speeds.
+  const double k_delta = (u_top + bend * r_top) * T * T / 2.0;
+  const double delta_at_w0 = k_delta * (std::abs(w.r) + p.disturbance_r);
   const double pushed = T * (std::abs(b.a) * p.disturbance_u + std::abs(b.b) * p.disturbance_r);
+  BarrierConstraint out;
+  out.origin = w;
   if (b.margin == Barrier::Margin::closing) {
     const double k = std::max(0.0, -(b.a * w.u + b.b * w.r + b.c)) / p.max_du;
-    const double swing = (std::abs(b.a) * p.max_du + std::abs(b.b) * p.max_dr) * T;
-    const double E = swing * swing / (2.0 * p.max_du);
+    const double g = (std::abs(b.a) * p.max_du + std::abs(b.b) * p.max_dr) * T / (2.0 * p.max_du);
     const double H = b.h - closing_margin(b, w, p);
-    return {(T + k) * b.a, (T + k) * b.b,
-            -p.gamma * T * H - T * b.c + k * (b.a * w.u + b.b * w.r) + delta + E + pushed};
+    out.linear = {(T + k) * b.a, (T + k) * b.b,
+                  -p.gamma * T * H - T * b.c + k * (b.a * w.u + b.b * w.r) + delta_at_w0 + pushed};
+    out.slope_u = g * std::abs(b.a);
+    out.slope_r = g * std::abs(b.b) + k_delta;
+    return out;
   }
-  const double E = (p.max_du + b.lever * p.max_dr) * T * T / 2.0;
   const double H = b.h - braking_margin(w, b.lever, p);
-  return {T * b.a - w.u / p.max_du, T * b.b - b.lever * w.r / p.max_dr,
-          -p.gamma * T * H - T * b.c - w.u * w.u / p.max_du - b.lever * w.r * w.r / p.max_dr + delta + E + pushed};
+  out.linear = {T * b.a - w.u / p.max_du, T * b.b - b.lever * w.r / p.max_dr,
+                -p.gamma * T * H - T * b.c - w.u * w.u / p.max_du - b.lever * w.r * w.r / p.max_dr + delta_at_w0 +
+                    pushed};
+  out.slope_u = T / 2.0;
+  out.slope_r = b.lever * T / 2.0 + k_delta;
+  return out;
 }
 
 }  // namespace trellis::laws

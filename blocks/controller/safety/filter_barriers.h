@@ -3,6 +3,9 @@
 // it into one linear constraint on the next command under the actuator limits. Pure functions, no allocation.
 #pragma once
 
+#include <array>
+#include <cmath>
+
 #include "blocks/controller/safety/cbf.h"
 #include "blocks/controller/safety/filter_qp.h"
 #include "blocks/library/types.h"
@@ -30,6 +33,11 @@ struct FilterParams {
   double obstacle_margin = 0.0;  // extra gap kept outside every safe circle [m] (e.g. the localisation error)
   double disturbance_u = 0.0;  // bound of an additive surge disturbance on the plant, |d_u| [m/s]
   double disturbance_r = 0.0;  // bound of an additive yaw-rate disturbance on the plant, |d_r| [rad/s]
+  // Liveness (filter_liveness.h): slide along the binding barrier when the filtered surge speed falls below this
+  // share of the reachable nominal one (0: never) [-]; back away from it at this speed when the slide leaves the
+  // robot stopped (0: never) [m/s].
+  double slide_fraction = 0.5;
+  double escape_speed = 0.3;
 
   static const ParamTable<FilterParams>& param_table();  // every field's declaration (runtime/param_table.h)
 };
@@ -46,6 +54,8 @@ struct Barrier {
   double c = 0.0;   // [m/s]
   double lever = 0.0;
   double bend = 0.0;
+  double nx = 0.0, ny = 0.0;  // world-frame unit direction in which moving the robot increases h (0: none)
+  double ox = 0.0, oy = 0.0;  // the way round it, if only one leads past it (a row's end: away from the row)
   // H = h - M(w): braking, M = braking_margin (static obstacles, rows); closing, M = closing_margin (a moving
   // obstacle, see below).
   enum class Margin { braking, closing } margin = Margin::braking;
@@ -85,20 +95,39 @@ Barrier endpoint_barrier(const Pose2& pose, double ex, double ey, double length,
 // as h can (docs/safety.md, "The backup").
 double braking_margin(const VelocityCommand& w, double lever, const FilterParams& p);
 
-// The linear constraint on the next command w' (held for one period T) that keeps H = h - M(w) from shrinking
-// faster than (1 - gamma T) per tick, from the current command w = (u0, r0):
-//   h' >= h + T (a u' + b r' + c) - delta,  delta = (u_top r_top + bend r_top^2) T^2 / 2, u_top, r_top the
-//                                                   largest |u'|, |r'| in the reachable box
-//   M(w') <= M(w) + grad M(w) . (w' - w) + E,         E = (max_du + lever max_dr) T^2 / 2
-//   h' - M(w') >= (1 - gamma T) (h - M(w))
-// <=  (T a - u0 / max_du) u' + (T b - lever r0 / max_dr) r'
-//       >= -gamma T (h - M(w)) - T c - u0^2 / max_du - lever r0^2 / max_dr + delta + E.
+// The constraint on the next command w' = (u', r') (held for one period T) that keeps H = h - M(w) from shrinking
+// faster than (1 - gamma T) per tick, from the current command w0 = (u0, r0) (docs/safety.md, "The constraint"):
+//   a_u u' + a_r r' - slope_u |u' - u0| - slope_r |r' - r0| >= bound,
+// concave and piecewise linear in w', so the intersection of the four half-planes of `half_planes`. The absolute
+// values carry the hold's second-order terms, which vanish at w' = w0: with Delta = w' - w0 (|Delta| within one
+// rate step s = (max_du T, max_dr T)),
+//   h' >= h + T (a u' + b r' + c) - delta,  delta <= K (|r'| + D_r) T^2 / 2 <= K (|r0| + D_r + |Delta_r|) T^2 / 2,
+//       K = u_top + bend r_top (the largest plant speeds in the reachable box, disturbance included)
+//   M(w') = M(w0) + grad M(w0) . Delta + Delta_u^2 / (2 max_du) + lever Delta_r^2 / (2 max_dr)
+//        <= M(w0) + grad M(w0) . Delta + (T / 2) |Delta_u| + lever (T / 2) |Delta_r|      (Delta^2 <= s |Delta|)
+//   h' - M(w') >= (1 - gamma T) (h - M(w0))
+// <=  (T a - u0 / max_du) u' + (T b - lever r0 / max_dr) r' - (T/2) |Delta_u| - (lever T/2 + K T^2/2) |Delta_r|
+//       >= -gamma T (h - M(w0)) - T c - u0^2 / max_du - lever r0^2 / max_dr + K (|r0| + D_r) T^2 / 2.
 // With a bounded disturbance on the plant's velocities (x' = (u + d_u) cos psi, psi' = r + d_r), h_dot is lower by
-// at most |a| D_u + |b| D_r: the bound grows by T (|a| D_u + |b| D_r), and delta uses the disturbed speeds.
+// at most |a| D_u + |b| D_r: the bound grows by T (|a| D_u + |b| D_r).
 // With the closing margin instead (a moving obstacle), the same steps with M = closing_margin: its gradient is
-// -k (a, b), k = max(0, s(w)) / max_du (of its first term), and its curvature bound
-// E = (|a| max_du + |b| max_dr)^2 T^2 / (2 max_du):
-//   (T + k) (a u' + b r') >= -gamma T (h - M(w)) - T c + k (a u0 + b r0) + delta + E.
-HalfPlane barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period);
+// -k (a, b), k = max(0, s(w0)) / max_du (of its first term), and its curvature term
+// (a Delta_u + b Delta_r)^2 / (2 max_du) <= G (|a| |Delta_u| + |b| |Delta_r|), G = (|a| s_u + |b| s_r) / (2 max_du):
+//   (T + k) (a u' + b r') - G |a| |Delta_u| - (G |b| + K T^2/2) |Delta_r|
+//       >= -gamma T (h - M(w0)) - T c + k (a u0 + b r0) + K (|r0| + D_r) T^2 / 2.
+struct BarrierConstraint {
+  HalfPlane linear;             // a_u, a_r, bound
+  double slope_u = 0.0, slope_r = 0.0;
+  VelocityCommand origin;       // w0
+  // lhs - bound at w: >= 0 is the constraint.
+  double room(const VelocityCommand& w) const {
+    return linear.a_u * w.u + linear.a_r * w.r - slope_u * std::abs(w.u - origin.u) -
+           slope_r * std::abs(w.r - origin.r) - linear.bound;
+  }
+  // The four half-planes whose intersection it is (one per sign of Delta_u, Delta_r: -s |x| = min over +-s x).
+  std::array<HalfPlane, 4> half_planes() const;
+};
+
+BarrierConstraint barrier_constraint(const Barrier& b, const VelocityCommand& w, const FilterParams& p, double period);
 
 }  // namespace trellis::laws

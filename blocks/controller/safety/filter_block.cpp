@@ -34,6 +34,10 @@ class FilterBlock final : public Block {
     obstacles_ = d.input("obstacles", layouts::obstacles(),
                          "5 per obstacle: [x (m), y (m), vx (m/s), vy (m/s), r_safe (m)]; r_safe <= 0 marks an empty "
                          "slot; a non-zero velocity makes it a moving obstacle; at most 16 obstacles");
+    goal_ = d.optional_input("goal", 2,
+                             "the point the mission heads for [x (m), y (m)] (the tracker's reference position): the "
+                             "side on which the filter slides past what binds it (docs/safety.md, Liveness); "
+                             "unconnected or non-finite: the side of the nominal command");
     u_ = d.output("u", 2, "the filtered command [u (m/s), r (rad/s)]");
     active_ = d.output("active", 1, "barrier half-planes tight at the command (0: the command passes unchanged "
                                     "unless a limit clipped it)");
@@ -46,6 +50,8 @@ class FilterBlock final : public Block {
                             "smallest barrier margin H = h - M [m] over the obstacles and rows; >= 0 is the "
                             "invariant; +inf with neither");
     d.may_be_infinite(min_barrier_);
+    liveness_ = d.output("liveness", 1,
+                         "0: the nominal command projected; 1: slid along the binding barrier; 2: backing away from it");
     d.discrete_states(2);  // the previous filtered command [u, r]
   }
 
@@ -79,7 +85,13 @@ class FilterBlock final : public Block {
     const laws::VelocityCommand previous{x[0], x[1]};
     laws::FilterOutput f;
     if (q.allFinite() && u.allFinite()) {
-      f = laws::safety_filter({q[0], q[1], q[2]}, {u[0], u[1]}, previous, set, rows_, params_, sample_period());
+      laws::FilterGoal goal;
+      if (connected(goal_)) {
+        const auto g = in<2>(goal_);
+        goal = {g[0], g[1], g.allFinite()};
+      }
+      f = laws::safety_filter({q[0], q[1], q[2]}, {u[0], u[1]}, previous, set, rows_, params_, sample_period(),
+                              goal);
     } else {  // no pose or no command to judge: the backup's brake
       f.backup = true;
       f.slack = std::numeric_limits<double>::infinity();
@@ -91,6 +103,7 @@ class FilterBlock final : public Block {
     out(backup_)[0] = f.backup ? 1.0 : 0.0;
     out(slack_)[0] = f.slack;
     out(min_barrier_)[0] = f.min_barrier;
+    out(liveness_)[0] = static_cast<double>(f.liveness);
   }
 
   void update(const Tick&) override { discrete_state() = out(u_); }
@@ -98,8 +111,8 @@ class FilterBlock final : public Block {
  private:
   laws::FilterParams params_;
   std::vector<laws::RowSegment> rows_;  // filled once, at construction
-  InputPort u_d_, pose_, obstacles_;
-  OutputPort u_, active_, backup_, slack_, min_barrier_;
+  InputPort u_d_, pose_, obstacles_, goal_;
+  OutputPort u_, active_, backup_, slack_, min_barrier_, liveness_;
 };
 
 BlockType filter_type() {
@@ -116,8 +129,12 @@ BlockType filter_type() {
           "obstacle (the point `lookahead` ahead of the centre against the safe circle grown by lookahead) and six "
           "per tree row (the length x width footprint's corners against the segment, its ends against the "
           "footprint), each with a braking margin u^2/(2 max_du) + lever r^2/(2 max_dr); a moving obstacle by its "
-          "velocity, with the stopping distance of the closing speed as its margin instead. Solved exactly (incremental 2-variable QP, no allocation). When "
-          "no command meets every constraint: the least relaxation of the moving obstacles' constraints, or the "
+          "velocity, with the stopping distance of the closing speed as its margin instead; each constraint covers "
+          "the command's hold over the period (run it at the base's). Solved exactly (incremental 2-variable QP, "
+          "no allocation). When the filtered surge speed falls below slide_fraction of the nominal, the same "
+          "problem with a target sliding along the binding barrier towards `goal`, or backing away from it. When "
+          "no command meets every constraint: the constraints no command meets relaxed by their own shortfall "
+          "(the moving obstacles' only, or all of them with a disturbance bound), then a common relaxation, or the "
           "brake at the largest rates. Needs a periodic sample time (T); obstacles: 5 numbers per slot, slots "
           "with r_safe <= 0 or a non-finite field ignored; a non-finite pose or command brakes.",
           std::move(params), factory_of<FilterBlock>()};
