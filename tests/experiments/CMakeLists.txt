@@ -14,8 +14,9 @@ target_compile_definitions(robust_experiment_tests PRIVATE TRELLIS_CLI="$<TARGET
 add_dependencies(robust_experiment_tests trellis)
 
 # The safety goal of issue 14 (graphs/campaigns/safety_*.yaml) on 300 scenarios per family, three shards each, with
-# the safety filter. Disabled: the filter does not meet it yet (docs/campaigns.md, "Safety campaigns"); run with
-# `build/tests/experiments/safety_campaign_tests --gtest_also_run_disabled_tests`.
+# the safety filter. Disabled: the filter does not meet it yet (docs/safety.md, "Campaign evidence"); run with
+# `build/tests/experiments/safety_campaign_tests --gtest_also_run_disabled_tests`. Enabled: the predicates it
+# meets (limits, no row crossing), on 50 scenarios per family.
 trellis_test(safety_campaign_tests SOURCES safety_campaigns_test.cpp LIBS yaml-cpp LABELS experiments)
 target_compile_definitions(safety_campaign_tests PRIVATE TRELLIS_CLI="$<TARGET_FILE:trellis>")
 add_dependencies(safety_campaign_tests trellis)

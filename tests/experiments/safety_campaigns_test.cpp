@@ -6,17 +6,20 @@
 // controller is the safety filter after the blend (the variants safety/*_filter.yaml). Each family is split into
 // shards (--shard i/N of the same draws), one test each, so that each stays under a minute on two cores.
 //
-// DISABLED: the filter as merged does not meet the goal (shard 0 of each family: (a) 27 of 100 runs enter a safe
-// circle, 81 put the footprint over a tree line, every run stalls, 99 of 99 feasible missions unfinished; (b) safe,
-// but 98 stall and 100 of 100 are unfinished; docs/campaigns.md, "Safety campaigns"). The predicates stay as issue 14 states them; the tests are enabled when a
-// controller meets them. Run them with --gtest_also_run_disabled_tests.
+// DISABLED: the filter does not meet the whole goal (300 runs of each family, docs/safety.md "Campaign evidence":
+// (a) 76 enter a safe circle, 13 put the footprint over a tree line, 290 stall, 293 of 298 feasible missions
+// unfinished; (b) 18 enter a safe circle, 209 stall, 134 of 300 unfinished). The predicates stay as issue 14 states
+// them; these tests are enabled when a controller meets them. Run them with --gtest_also_run_disabled_tests. The
+// predicates it does meet are checked, enabled, by the two tests below them.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include "tests/support/shell_command.h"
@@ -72,6 +75,48 @@ void expect_the_safety_goal(const Family& family, int shard) {
   std::printf("%s shard %d/%d: %d runs, %d feasible, %d without a passage\n", family.campaign, shard, kShards, runs,
               feasible, no_passage);
   if (all_kept) fs::remove_all(dir);
+}
+
+// The predicates the filter does meet in its campaigns (docs/safety.md, "Campaign evidence": 0 of 300 runs of
+// each family): no command and no executed input beyond the Husky's limits, the centre never across a tree line;
+// and in family (b) also the footprint never over one. Checked on the first 50 scenarios of each family (about a
+// minute each on two cores), the others stay disabled above.
+void expect_predicates_hold(const Family& family, int runs, std::initializer_list<const char*> predicates) {
+  std::string pattern = (fs::temp_directory_path() / "trellis_safety_kept_XXXXXX").string();
+  ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << "mkdtemp " << pattern;
+  const fs::path dir = pattern;
+  const auto r = trellis::testing::run_shell(std::string(TRELLIS_CLI) + " sweep " + family.campaign + " --graph " +
+                                             family.graph + " -q --jobs 2 --samples " + std::to_string(runs) +
+                                             " -o " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const YAML::Node summary = YAML::LoadFile((dir / "out" / "summary.json").string());
+  EXPECT_EQ(summary["runs"].as<int>(), runs);
+  EXPECT_EQ(summary["failed"].as<int>(), 0);
+  int checked = 0;
+  for (const YAML::Node& p : summary["predicates"]) {
+    const std::string text = p["predicate"].as<std::string>();
+    for (const char* wanted : predicates) {
+      if (text != wanted) continue;
+      EXPECT_EQ(p["evaluated"].as<int>(), runs) << text;
+      EXPECT_EQ(p["failures"].as<int>(), 0) << text << " (runs.csv in " << dir << ")";
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(predicates.size()));
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+TEST(SafetyCampaigns, FieldSetTheFilterKeepsTheLimitsAndTheCentreInItsAisle) {
+  expect_predicates_hold(kField, 50,
+                         {"row_crossings == 0", "limits_exceeded_s == 0", "yaw_limit_exceeded_s == 0",
+                          "executed_limits_exceeded_s == 0", "executed_yaw_limit_exceeded_s == 0"});
+}
+
+TEST(SafetyCampaigns, RandomOperatorsTheFilterKeepsTheLimitsAndTheFootprintOffTheRows) {
+  expect_predicates_hold(kOperator, 50,
+                         {"min_row_clearance >= -0.001", "row_crossings == 0", "limits_exceeded_s == 0",
+                          "yaw_limit_exceeded_s == 0", "executed_limits_exceeded_s == 0",
+                          "executed_yaw_limit_exceeded_s == 0"});
 }
 
 TEST(SafetyCampaigns, DISABLED_FieldSetJitteredMovingObstaclesRandomStartsShard0) { expect_the_safety_goal(kField, 0); }

@@ -13,10 +13,13 @@
 #include "blocks/controller/safety/filter.h"
 #include "tests/safety/filter_test_util.h"
 
-int main() {
-  using namespace trellis::laws;
+namespace {
+
+using namespace trellis::laws;
+
+// One measurement with the filter at period T (each command held T).
+void bench(double T) {
   const FilterParams p;
-  const double T = 0.01;
   std::vector<RowSegment> rows;
   for (int i = 0; i < 5; ++i) rows.push_back({0, 1.35 - 2.7 * i, 25, 1.35 - 2.7 * i});
   testing::Rng rng(6);
@@ -49,8 +52,9 @@ int main() {
     ObstacleSet set;
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kTicks; ++k) {
-      const double t = (k % 3000) * T;  // each obstacle's time, restarted every 30 s
-      if (k % 3000 == 0) pose = {1.0, -2.7 * (b % 4), 0.0}, previous = {};
+      const int restart = static_cast<int>(30.0 / T);  // each obstacle's time, restarted every 30 s
+      const double t = (k % restart) * T;
+      if (k % restart == 0) pose = {1.0, -2.7 * (b % 4), 0.0}, previous = {};
       const VelocityCommand desired = aim_at_nearest(pose, t, 1.0, set);
       const FilterOutput f = safety_filter(pose, desired, previous, set, rows, p, T);
       backups += f.backup;
@@ -70,7 +74,7 @@ int main() {
     ObstacleSet set;
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < kTicks; ++k) {
-      const double t = (k % 3000) * T;
+      const double t = (k % static_cast<int>(30.0 / T)) * T;
       const VelocityCommand desired = aim_at_nearest(pose, t, 0.3, set);
       sink += desired.r;
       pose = testing::unicycle_arc(pose, desired, T);
@@ -84,12 +88,20 @@ int main() {
   std::sort(loop_sorted.begin(), loop_sorted.end());
   const double median = 0.5 * (sorted[kBatches / 2 - 1] + sorted[kBatches / 2]);
   const double loop_median = 0.5 * (loop_sorted[kBatches / 2 - 1] + loop_sorted[kBatches / 2]);
-  std::printf("safety filter, 10 obstacles (2 moving) + 5 rows = 40 barrier constraints, %d batches x %d ticks\n",
-              kBatches, kTicks);
+  std::printf("safety filter at T = %.2f s, 10 obstacles (2 moving) + 5 rows = 40 barriers (up to 160 half-planes), "
+              "%d batches x %d ticks\n",
+              T, kBatches, kTicks);
   std::printf("loop with filter: median %.3f us/tick (min %.3f, max %.3f)\n", median, sorted.front(), sorted.back());
   std::printf("loop without filter: median %.3f us/tick\n", loop_median);
   std::printf("filter: %.3f us/tick (median difference)\n", median - loop_median);
   std::printf("ticks with an active constraint: %.1f %%, on backup: %.2f %% (checksum %.3f)\n",
               100.0 * active / (kBatches * kTicks), 100.0 * backups / (kBatches * kTicks), sink);
+}
+
+}  // namespace
+
+int main() {
+  bench(0.1);   // the base's period, at which the graphs run the filter
+  bench(0.01);  // the controller's 100 Hz
   return 0;
 }
