@@ -89,7 +89,7 @@ outputs:
   filter_backup: filter.backup # 1 while the filter's backup acts
   filter_slack: filter.slack
   filter_min_barrier: filter.min_barrier
-  filter_liveness: filter.liveness  # 1 while sliding along a barrier, 2 while backing away from one
+  filter_liveness: filter.liveness  # 1 sliding along a barrier, 2 backing away from one, 3 no way past: braking
   mapped: map.mapped           # force-feedback target [u_m, r_m] the stick follows
   u_a: automatic.y             # Eq. (33)
   u_lambda: tracker.u_lambda   # Eq. (18)

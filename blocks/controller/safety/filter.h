@@ -29,7 +29,7 @@ struct FilterOutput {
   double slack = 0.0;          // on backup, how far the half-planes were relaxed (scaled rows; +inf when the
                                // robot brakes); else 0
   double min_barrier = kInf;   // min over the barriers of H = h - M(w_prev) [m]; >= 0 is the invariant
-  int liveness = 0;            // 0: the nominal's projection; 1: the slide's (Eq. S2); 2: the escape's (Eq. S3)
+  int liveness = 0;  // 0: the nominal's projection; 1: the slide's (Eq. S2); 2: the escape's (Eq. S3); 3: the brake
 };
 
 // The half-planes of one tick: the static obstacles' and the rows' first, the moving obstacles' from
@@ -70,8 +70,9 @@ void filter_constraints(const Pose2& pose, const VelocityCommand& previous, cons
 //      with every half-plane relaxed; without one, the brake.
 // Liveness (docs/safety.md, "Liveness"): when the solution's surge speed falls below slide_fraction of the
 // reachable nominal one, the problem is solved again with the slide's target along the binding barrier (the tight
-// one with the least margin) towards `goal` (slide_target); if that leaves the robot stopped, with the escape's
-// (escape_target). The constraints are the same in every solve: the guarantee does not depend on the target.
+// one with the least margin) towards `goal` (slide_target); if that does not move the robot, with the escape's
+// (escape_target); if neither does, with no moving obstacle near and no disturbance bound, the brake. The
+// constraints are the same in every solve: the guarantee does not depend on the target.
 // `previous` is the command of the last period (the filter's own output), `period` the control period T > 0.
 // At most kMaxRows rows are used.
 FilterOutput safety_filter(const Pose2& pose, const VelocityCommand& desired, const VelocityCommand& previous,

@@ -51,7 +51,8 @@ class FilterBlock final : public Block {
                             "invariant; +inf with neither");
     d.may_be_infinite(min_barrier_);
     liveness_ = d.output("liveness", 1,
-                         "0: the nominal command projected; 1: slid along the binding barrier; 2: backing away from it");
+                         "0: the nominal command projected; 1: slid along the binding barrier; 2: backing away from it; "
+                         "3: no way past, braking to rest");
     d.discrete_states(2);  // the previous filtered command [u, r]
   }
 
