@@ -73,6 +73,10 @@ if(TRELLIS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# Installing (and so cpack, which the package tests run inside this build tree while other tests use it) takes
+# what is built and never starts a build of its own: build first, then install or package.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 # cpack: the Debian package (docs/packaging.md); not when trellis is a subdirectory of another project.
 if(PROJECT_IS_TOP_LEVEL)
   include(cmake/TrellisDebianPackage.cmake)

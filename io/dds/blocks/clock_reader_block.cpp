@@ -6,9 +6,9 @@
 #include <cstdint>
 
 #include "io/dds/blocks/endpoints.h"
+#include "io/dds/blocks/sensor_reader.h"
 #include "io/dds/ros2/sensor_checks.h"
 #include "io/dds/ros2/sim_clock.h"
-#include "io/dds/ros2/take_each.h"
 #include "runtime/registry.h"
 
 namespace trellis::dds::blocks {
@@ -35,16 +35,17 @@ class ClockReaderBlock final : public HeldSampleReaderBlock {
 
   void output(const Tick& tick) override {
     const double now = monotonic_s();
-    if (Reader<msg::Clock>* r = reader_.get()) {
-      const int n = take_.take(r->handle(), [&](const msg::Clock& c) {
-        if (!held_.arrive(ros2::check_stamp(c.clock, false), now)) return;
-        const std::int64_t ns = from_ros_time(c.clock);
-        if (ns < latest_ns_) ++backwards_;  // a bag played again, or a simulator reset: ROS time jumps back
-        latest_ns_ = ns;
-        ros2::set_sim_time_ns(ns);
-      });
-      if (n < 0) ++transport_errors_;
-    }
+    TakeAllInfo taken;
+    const bool ok = reader_.poll_each(
+        [&](const msg::Clock& c, const dds_sample_info_t&) {
+          if (!held_.arrive(ros2::check_stamp(c.clock, false), now)) return;
+          const std::int64_t ns = from_ros_time(c.clock);
+          if (ns < latest_ns_) ++backwards_;  // a bag played again, or a simulator reset: ROS time jumps back
+          latest_ns_ = ns;
+          ros2::set_sim_time_ns(ns);
+        },
+        ros2::kTakeBatches, taken);
+    if (reader_.is_open() && !ok) ++transport_errors_;
     const double age = held_.age(monotonic_s());
     write_outputs(age);
     held_.tick(!held_.fresh(now), tick.t);
@@ -72,7 +73,6 @@ class ClockReaderBlock final : public HeldSampleReaderBlock {
   QosProfile qos_;
   std::string prefix_;
   BlockReader<msg::Clock> reader_;
-  ros2::TakeEach<msg::Clock> take_;
   bool acquired_ = false;
   std::int64_t latest_ns_ = 0;
   std::uint64_t backwards_ = 0;

@@ -78,15 +78,7 @@ BlockType odometry_reader_type() {
       "largest age of a valid pose before it is stale (the robot stops)");
   params.push_back(param::text("frame_id", "", "expected header.frame_id (e.g. map, odom); empty: any"));
   params.push_back(param::text("child_frame_id", "", "expected child_frame_id (e.g. base_link); empty: any"));
-  params.push_back(param::vector("frame_pose", {0.0, 0.0, 0.0}, "m, m, rad",
-                                 "the pose of header.frame_id in the orchard frame (0: the same frame)")
-                       .size(3));
-  params.push_back(param::vector("initial_pose", {0.0, 0.0, 0.0}, "m, m, rad", "pose output before the first sample")
-                       .size(3));
-  params.push_back(param::real("max_abs_xy", 1.0e4, "m", "|x| and |y| beyond this are out of range")
-                       .in(Interval::above(0)));
-  params.push_back(param::real("quaternion_tolerance", 0.1, "", "largest | |q| - 1 | accepted")
-                       .in(Interval::closed(0, 1)));
+  ros2::add_pose_params(params, "the pose of header.frame_id in the orchard frame (0: the same frame)");
   return {"dds.odometry_reader",
           "A ROS 2 nav_msgs/Odometry (rt/odometry/filtered) as the planar pose in the orchard frame, with stamp, "
           "age, stale flag and rejections.",

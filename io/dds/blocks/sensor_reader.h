@@ -1,5 +1,5 @@
 // The common part of the ROS 2 sensor reader blocks (dds.navsatfix_reader, dds.imu_reader, dds.odometry_reader,
-// dds.tf_reader): the endpoint, every sample of a tick judged (io/dds/ros2/take_each.h) with the newest valid one
+// dds.tf_reader): the endpoint, every sample of a tick judged (Reader::take_each) with the newest valid one
 // held, the header checks (frame, stamp, delay against ROS time or the /clock time), the status outputs of every
 // DDS reader (valid, stale, age, rejected) and a `stamp` output in graph time, which is what
 // estimation.pose_assembly judges its sources' ages by (like drivers.nmea_gnss and drivers.imu_heading).
@@ -13,9 +13,12 @@
 #include "io/dds/blocks/endpoints.h"
 #include "io/dds/ros2/sensor_checks.h"
 #include "io/dds/ros2/sim_clock.h"
-#include "io/dds/ros2/take_each.h"
 
 namespace trellis::dds::ros2 {
+
+// Batches of Reader::take_each per tick (each the reader's history depth + 1 samples): bounds one tick's work
+// under a flood; what is left waits for the next tick or is dropped by the keep-last history.
+inline constexpr int kTakeBatches = 4;
 
 template <Message T>
 class SensorReaderBlock : public blocks::HeldSampleReaderBlock {
@@ -74,9 +77,10 @@ class SensorReaderBlock : public blocks::HeldSampleReaderBlock {
     now_mono_ = blocks::monotonic_s();
     delay_reference_s_ = delay_reference_s(realtime_ns());
     took_valid_ = false;
-    if (Reader<T>* r = reader_.get()) {
-      if (take_.take(r->handle(), [this](const T& m) { examine(m); }) < 0) ++transport_errors_;
-    }
+    TakeAllInfo taken;
+    if (reader_.is_open() &&
+        !reader_.poll_each([this](const T& m, const dds_sample_info_t&) { examine(m); }, kTakeBatches, taken))
+      ++transport_errors_;
     if (took_valid_) {
       hold_candidate();
       stamp_value_ = tick.t;
@@ -103,7 +107,6 @@ class SensorReaderBlock : public blocks::HeldSampleReaderBlock {
   double max_delay_;
   std::string prefix_;
   blocks::BlockReader<T> reader_;
-  TakeEach<T> take_;
   std::uint64_t transport_errors_ = 0;
   double now_mono_ = 0.0;
   double delay_reference_s_ = 0.0;
@@ -121,6 +124,18 @@ inline std::vector<ParamSpec> sensor_reader_params(const std::string& topic, con
   params.push_back(blocks::deadline_param(deadline, deadline_doc));
   params.push_back(blocks::max_delay_param());
   return params;
+}
+
+// The parameters of a reader whose sample is a pose (dds.odometry_reader, dds.tf_reader): where its frame lies
+// in the orchard frame (frame_doc names that frame), the pose before the first sample, and the pose's checks.
+inline void add_pose_params(std::vector<ParamSpec>& params, const std::string& frame_doc) {
+  params.push_back(param::vector("frame_pose", {0.0, 0.0, 0.0}, "m, m, rad", frame_doc).size(3));
+  params.push_back(param::vector("initial_pose", {0.0, 0.0, 0.0}, "m, m, rad", "pose output before the first sample")
+                       .size(3));
+  params.push_back(param::real("max_abs_xy", 1.0e4, "m", "|x| and |y| beyond this are out of range")
+                       .in(Interval::above(0)));
+  params.push_back(param::real("quaternion_tolerance", 0.1, "", "largest | |q| - 1 | accepted")
+                       .in(Interval::closed(0, 1)));
 }
 
 }  // namespace trellis::dds::ros2

@@ -98,15 +98,7 @@ BlockType tf_reader_type() {
                                   "its stamp is not judged)"));
   params.push_back(param::integer("max_transforms", 64, "messages with more transforms are rejected as malformed")
                        .in(Interval::closed(1, 4096)));
-  params.push_back(param::vector("frame_pose", {0.0, 0.0, 0.0}, "m, m, rad",
-                                 "the pose of parent_frame in the orchard frame (0: the same frame)")
-                       .size(3));
-  params.push_back(param::vector("initial_pose", {0.0, 0.0, 0.0}, "m, m, rad", "pose output before the first sample")
-                       .size(3));
-  params.push_back(param::real("max_abs_xy", 1.0e4, "m", "|x| and |y| beyond this are out of range")
-                       .in(Interval::above(0)));
-  params.push_back(param::real("quaternion_tolerance", 0.1, "", "largest | |q| - 1 | accepted")
-                       .in(Interval::closed(0, 1)));
+  ros2::add_pose_params(params, "the pose of parent_frame in the orchard frame (0: the same frame)");
   return {"dds.tf_reader",
           "One transform (parent_frame -> child_frame) of ROS 2's /tf as the planar pose in the orchard frame, "
           "with stamp, age, stale flag and rejections.",
