@@ -60,16 +60,6 @@ bool write_until(W& w, const S& sample, BlockHarness& b, F done, double& t) {
   }, 2000ms);
 }
 
-double report_value(const Block& b, const std::string& name) {
-  MetricsReport r;
-  b.report(r);
-  const auto* v = r.find(name);
-  if (v == nullptr) return std::nan("");
-  if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
-  if (const auto* d = std::get_if<double>(v)) return *d;
-  return std::nan("");
-}
-
 // ---- domain and transport -------------------------------------------------------------------------------------
 
 // The settings a pose reader with these parameter values resolves to (defaults for the others).
@@ -175,11 +165,11 @@ TEST(DdsPoseReader, HoldsTheLastValidPoseAndCountsEveryRejection) {
   p = pose_msg(6, 0, 0);
   p.pose.orientation.w = 3.0;
   expect_rejected(p, 5);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.rejected"), 5);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.rejected_non_finite"), 2);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.rejected_out_of_range"), 2);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.rejected_malformed"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.accepted"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.pose.rejected"), 5);
+  EXPECT_EQ(metric(b.block(), "dds.pose.rejected_non_finite"), 2);
+  EXPECT_EQ(metric(b.block(), "dds.pose.rejected_out_of_range"), 2);
+  EXPECT_EQ(metric(b.block(), "dds.pose.rejected_malformed"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.pose.accepted"), 1);
 }
 
 TEST(DdsPoseReader, StaleAfterTheDeadlineWhileRejectedMessagesKeepArriving) {
@@ -203,7 +193,7 @@ TEST(DdsPoseReader, StaleAfterTheDeadlineWhileRejectedMessagesKeepArriving) {
   EXPECT_LT(waited, 0.5);
   EXPECT_GT(b.output("rejected")[0], 0.0);
   EXPECT_EQ(b.output("pose")[0], 1.0);
-  EXPECT_EQ(report_value(b.block(), "dds.pose.stale_events"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.pose.stale_events"), 1);
 }
 
 TEST(DdsPoseReader, ReadsOdometry) {
@@ -264,9 +254,9 @@ TEST(DdsRemoteStick, MalformedAndNonFiniteJoyRejectedAndCounted) {
   ASSERT_TRUE(write_until(w, joy({1.5f, 0.1f}), b, [&] { return b.output("rejected")[0] == 4.0; }, t));
   EXPECT_DOUBLE_EQ(b.output("stick")[0], 0.5) << "the last valid stick is held, never the bad one";
   EXPECT_DOUBLE_EQ(b.output("stick")[1], 0.5);
-  EXPECT_EQ(report_value(b.block(), "dds.joy.rejected_malformed"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.joy.rejected_non_finite"), 2);
-  EXPECT_EQ(report_value(b.block(), "dds.joy.rejected_out_of_range"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.joy.rejected_malformed"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.joy.rejected_non_finite"), 2);
+  EXPECT_EQ(metric(b.block(), "dds.joy.rejected_out_of_range"), 1);
 }
 
 TEST(DdsRemoteStick, LinkLossReleasesTheStickToItsTargetOrStops) {
@@ -292,7 +282,7 @@ TEST(DdsRemoteStick, LinkLossReleasesTheStickToItsTargetOrStops) {
     EXPECT_EQ(b.output("stick")[0], 0.7) << "released: exactly the target, so the blend gives u = u_a";
     EXPECT_EQ(b.output("stick")[1], -0.1);
     EXPECT_EQ(b.output("stop")[0], mode == "stop" ? 1.0 : 0.0);
-    EXPECT_EQ(report_value(b.block(), "dds.joy.link_lost_events"), 1);
+    EXPECT_EQ(metric(b.block(), "dds.joy.link_lost_events"), 1);
     // The link comes back: the operator's stick again.
     ASSERT_TRUE(write_until(w, joy({0.3f, 0.2f}), b, [&] { return b.output("valid")[0] == 1.0; }, t));
     EXPECT_FLOAT_EQ(b.output("stick")[0], 0.2f);  // ROS layout: axes[1] is u
@@ -387,7 +377,7 @@ TEST(DdsObstacleReader, SlotsAbsentSlotsAndRejections) {
   // An empty list is valid: every slot absent.
   ASSERT_TRUE(write_until(w, obstacles({}), b, [&] { return b.output("count")[0] == 0.0; }, t));
   EXPECT_EQ(b.output("obstacles").norm(), 0.0);
-  EXPECT_EQ(report_value(b.block(), "dds.obstacles.rejected_malformed"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.obstacles.rejected_malformed"), 1);
 }
 
 TEST(DdsObstacleWriter, RoundTripWithMargin) {
@@ -452,11 +442,11 @@ TEST(DdsCmdVelWriter, GateNonFiniteSaturationAndZeroAtTerminate) {
   }));
   EXPECT_EQ(last.linear.x, 0.0) << "the last command is zero";
   EXPECT_EQ(last.angular.z, 0.0);
-  EXPECT_EQ(report_value(b.block(), "dds.cmd_vel.final_zero_sent"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.cmd_vel.final_zero_acked"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.cmd_vel.non_finite_commands"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.cmd_vel.saturated_commands"), 1);
-  EXPECT_EQ(report_value(b.block(), "dds.cmd_vel.stop_events"), 1);  // stop request and NaN: consecutive ticks
+  EXPECT_EQ(metric(b.block(), "dds.cmd_vel.final_zero_sent"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.cmd_vel.final_zero_acked"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.cmd_vel.non_finite_commands"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.cmd_vel.saturated_commands"), 1);
+  EXPECT_EQ(metric(b.block(), "dds.cmd_vel.stop_events"), 1);  // stop request and NaN: consecutive ticks
 }
 
 TEST(DdsCmdVelReader, TimeoutZeroesTheCommandAndRejectsNaN) {
@@ -516,7 +506,7 @@ TEST(DdsTelemetry, WriterToReaderWithFlags) {
   EXPECT_EQ(r.output("mode")[0], m::telemetry::kModeStopped);
   EXPECT_EQ(r.output("counts")[2], 5.0);
   EXPECT_EQ(r.output("cbf")[1], 0.0) << "an infinite B is sent as 0, never as inf";
-  EXPECT_GT(report_value(w.block(), "dds.trellis/telemetry.sanitised_values"), 0);
+  EXPECT_GT(metric(w.block(), "dds.trellis/telemetry.sanitised_values"), 0);
 }
 
 TEST(DdsForceFeedbackReader, CentresWhenStale) {

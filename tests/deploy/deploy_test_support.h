@@ -24,6 +24,8 @@
 
 #include "io/dds/blocks/support.h"
 #include "io/dds/dds.h"
+#include "runtime/block.h"
+#include "runtime/metrics.h"
 
 extern char** environ;
 
@@ -135,6 +137,17 @@ inline std::string read_file(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// A number a block reports (Block::report): NaN when absent or not a number.
+inline double metric(const Block& b, const std::string& name) {
+  MetricsReport r;
+  b.report(r);
+  const auto* v = r.find(name);
+  if (v == nullptr) return std::nan("");
+  if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
+  if (const auto* d = std::get_if<double>(v)) return *d;
+  return std::nan("");
 }
 
 // A number from metrics.json (flat object of "name": value); NaN when absent or null.

@@ -41,15 +41,6 @@ std::string params(std::uint32_t domain, const std::string& extra = "") {
 std::shared_ptr<const dds::Participant> participant(std::uint32_t domain) {
   return dds::blocks::shared_participant(loopback_settings(domain, kTag));
 }
-double metric(const Block& b, const std::string& name) {
-  MetricsReport r;
-  b.report(r);
-  const auto* v = r.find(name);
-  if (v == nullptr) return std::nan("");
-  if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
-  if (const auto* d = std::get_if<double>(v)) return *d;
-  return std::nan("");
-}
 
 // Writes the samples (in this order, before the block's next tick) and steps the block until `done` holds.
 template <class T, class F>

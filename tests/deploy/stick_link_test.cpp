@@ -37,14 +37,6 @@ std::string params(std::uint32_t domain, const std::string& extra = "") {
 std::shared_ptr<const dds::Participant> participant(std::uint32_t domain) {
   return dds::blocks::shared_participant(loopback_settings(domain, kTag));
 }
-double metric(const Block& b, const std::string& name) {
-  MetricsReport r;
-  b.report(r);
-  const auto* v = r.find(name);
-  if (v == nullptr) return std::nan("");
-  if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
-  return std::get<double>(*v);
-}
 
 // A Joy in ROS's layout (axes[0] yaw, axes[1] forward) stamped now, `extra_axes` zeros after the two.
 dds::Sample<m::Joy> joy(float yaw, float forward, std::uint32_t extra_axes = 0) {

@@ -126,6 +126,12 @@ inline std::vector<ParamSpec> sensor_reader_params(const std::string& topic, con
   return params;
 }
 
+// A pose parameter (add_pose_params' frame_pose and initial_pose: x, y, psi) as a planar pose.
+inline failsafe::PlanarPose pose_param(const Params& p, const char* name) {
+  const std::vector<double>& v = p.vector(name);
+  return {.x = v[0], .y = v[1], .psi = v[2]};
+}
+
 // The parameters of a reader whose sample is a pose (dds.odometry_reader, dds.tf_reader): where its frame lies
 // in the orchard frame (frame_doc names that frame), the pose before the first sample, and the pose's checks.
 inline void add_pose_params(std::vector<ParamSpec>& params, const std::string& frame_doc) {

@@ -11,16 +11,8 @@
 namespace trellis::dds::blocks {
 namespace {
 
+using ros2::pose_param;
 using ros2::Verdict;
-
-failsafe::PlanarPose pose_param(const Params& p, const char* name) {
-  const std::vector<double>& v = p.vector(name);
-  failsafe::PlanarPose f;
-  f.x = v[0];
-  f.y = v[1];
-  f.psi = v[2];
-  return f;
-}
 
 std::string frame_param(const Params& p, const char* name) {
   const std::string& f = p.text(name);
